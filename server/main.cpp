@@ -1,5 +1,6 @@
 // smart-trocar: one executable, git-style commands (DESIGN.md, "Command line").
 #include <iostream>
+#include <opencv2/core/utils/logger.hpp>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,9 @@ int run(const std::string& label, const st::cli::Command& command, const std::ve
 }  // namespace
 
 int main(int argc, char** argv) {
+  // OpenCV's own warnings (an unreadable file, say) would break the one-line error contract; the
+  // commands report such failures themselves.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     print_listing("");

@@ -135,10 +135,10 @@ int read_size(const cv::FileStorage& fs, const std::string& key, const std::stri
 
 PinholeCamera LoadCamera(const std::filesystem::path& path) {
   const std::string where = path.string();
-  if (!std::filesystem::exists(path)) throw std::invalid_argument(where + ": no such camera file");
   const std::string ext = lower_extension(path);
   if (ext != ".yaml" && ext != ".yml" && ext != ".json" && ext != ".xml")
     throw std::invalid_argument(where + ": camera file must end in .yaml, .yml, .json or .xml");
+  if (!std::filesystem::is_regular_file(path)) throw std::invalid_argument(where + ": no such camera file");
   cv::FileStorage fs;
   try {
     if (!fs.open(path.string(), cv::FileStorage::READ)) throw std::invalid_argument(where + ": cannot be read as a camera file");
