@@ -22,6 +22,6 @@ function(st_add_test_suite name dir)
   catch_discover_tests(${name} TEST_PREFIX "${dir}: " PROPERTIES TIMEOUT 600)
 endfunction()
 
-st_add_test_suite(test_vision vision st_vision)
+st_add_test_suite(test_vision vision st_vision st_analytics)
 st_add_test_suite(test_analytics analytics st_analytics)
 st_add_test_suite(test_server server st_server)

@@ -1,0 +1,158 @@
+// Planar pose: accuracy on synthetic correspondences, the flat-target ambiguity, the motion prior,
+// robustness to outliers and degenerate layouts.
+#include <catch2/catch.hpp>
+#include <random>
+
+#include "analytics/stats/summary.h"
+#include "vision/pose_matchers.h"
+#include "vision/trocar/planar_pose.h"
+
+using namespace st::vision;
+using st::testing::CeilingCamera;
+using st::testing::PositionErrorMm;
+using st::testing::RotationErrorDeg;
+
+namespace {
+
+PinholeCamera StandardCamera() {
+  PinholeCamera c = PinholeCamera::FromFieldOfView(640, 480, 70.0 * M_PI / 180.0);
+  c.distortion[0] = -0.22;
+  c.distortion[1] = 0.06;
+  return c;
+}
+
+// Projects room points into the camera; keeps those inside the image, with Gaussian pixel noise.
+std::vector<PlanarCorrespondence> Observe(const std::vector<Eigen::Vector3d>& room_points, const PinholeCamera& camera,
+                                          const Eigen::Isometry3d& room_from_camera, double noise_px, std::mt19937& rng) {
+  std::normal_distribution<double> noise(0.0, noise_px);
+  std::vector<PlanarCorrespondence> out;
+  const Eigen::Isometry3d camera_from_room = room_from_camera.inverse();
+  for (const auto& p : room_points) {
+    const Eigen::Vector3d pc = camera_from_room * p;
+    if (pc.z() <= 0) continue;
+    const Eigen::Vector2d px = camera.project(pc);
+    if (px.x() < 0 || px.y() < 0 || px.x() > camera.width - 1 || px.y() > camera.height - 1) continue;
+    out.push_back({p, px + Eigen::Vector2d(noise(rng), noise(rng))});
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector3d> Grid(double half_w, double half_h, double step) {
+  std::vector<Eigen::Vector3d> pts;
+  for (double x = -half_w; x <= half_w + 1e-9; x += step)
+    for (double y = -half_h; y <= half_h + 1e-9; y += step) pts.emplace_back(x, y, 0.0);
+  return pts;
+}
+
+}  // namespace
+
+TEST_CASE("planar pose is accurate from many ceiling points under the standard geometry", "[vision][pose]") {
+  const PinholeCamera camera = StandardCamera();
+  const auto poster = Grid(750, 600, 75);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> depth(1100, 1700), offset(-300, 300), yaw(-M_PI, M_PI), tilt(-0.35, 0.35);
+  std::vector<double> rot_err, pos_err;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Isometry3d truth = CeilingCamera({offset(rng), offset(rng), depth(rng)}, yaw(rng), tilt(rng), tilt(rng));
+    const auto obs = Observe(poster, camera, truth, 0.15, rng);
+    const TrocarPose pose = EstimatePlanarPose(obs, camera);
+    REQUIRE(pose.status == PoseStatus::kOk);
+    rot_err.push_back(RotationErrorDeg(pose.room_from_camera, truth));
+    pos_err.push_back(PositionErrorMm(pose.room_from_camera, truth));
+    CHECK(pose.rms_px < 0.4);
+  }
+  using st::analytics::Median;
+  using st::analytics::Percentile;
+  INFO("rotation median " << Median(rot_err) << " deg, position median " << Median(pos_err) << " mm");
+  CHECK(Median(rot_err) < 0.02);
+  CHECK(Percentile(rot_err, 95) < 0.1);
+  CHECK(Median(pos_err) < 0.5);
+  CHECK(Percentile(pos_err, 95) < 2.0);
+}
+
+TEST_CASE("the covariance reflects the spread of the estimate", "[vision][pose]") {
+  const PinholeCamera camera = StandardCamera();
+  const auto poster = Grid(750, 600, 75);
+  const Eigen::Isometry3d truth = CeilingCamera({50, -80, 1400}, 0.7, 0.1, -0.15);
+  std::mt19937 rng(5);
+  std::vector<double> dx;
+  double predicted_sd = 0;
+  for (int i = 0; i < 100; ++i) {
+    const TrocarPose pose = EstimatePlanarPose(Observe(poster, camera, truth, 0.3, rng), camera);
+    REQUIRE(pose.valid());
+    dx.push_back(pose.room_from_camera.translation().x() - truth.translation().x());
+    predicted_sd += std::sqrt(pose.covariance(3, 3)) / 100.0;
+  }
+  const double measured_sd = st::analytics::StandardDeviation(dx);
+  INFO("measured " << measured_sd << " mm, predicted " << predicted_sd << " mm");
+  CHECK(predicted_sd > 0.6 * measured_sd);
+  CHECK(predicted_sd < 1.6 * measured_sd);
+}
+
+TEST_CASE("a small flat target seen head-on exposes both solutions; a prior settles them", "[vision][pose]") {
+  const PinholeCamera camera = StandardCamera();
+  // Five points of one 160 mm cross, 1.6 m away: the classic two-fold ambiguity, where the tilt is
+  // barely observable and two mirror poses fit almost equally well.
+  const std::vector<Eigen::Vector3d> cross = {{-80, 0, 0}, {80, 0, 0}, {0, -80, 0}, {0, 80, 0}, {0, 0, 0}};
+  const Eigen::Isometry3d truth = CeilingCamera({0, 0, 1600}, 0.3, 0.12, 0.05);
+  std::mt19937 rng(9);
+  int ambiguous = 0;
+  for (int i = 0; i < 20; ++i) {
+    const auto obs = Observe(cross, camera, truth, 0.2, rng);
+    const TrocarPose pose = EstimatePlanarPose(obs, camera);
+    REQUIRE(pose.valid());
+    if (pose.status == PoseStatus::kAmbiguous) {
+      ++ambiguous;
+      REQUIRE(pose.alternative.has_value());
+      // The two are separate minima, not one minimum reached twice.
+      CHECK((RotationErrorDeg(pose.room_from_camera, *pose.alternative) > 1.0 ||
+             PositionErrorMm(pose.room_from_camera, *pose.alternative) > 10.0));
+    }
+    MotionPrior prior;
+    prior.predicted_room_from_camera = truth;
+    const TrocarPose with_prior = EstimatePlanarPose(obs, camera, {}, prior);
+    REQUIRE(with_prior.valid());
+    CHECK(RotationErrorDeg(with_prior.room_from_camera, truth) < 4.0);  // within the prior's sigma
+  }
+  CHECK(ambiguous > 0);
+}
+
+TEST_CASE("a wrong prior does not hold the pose against the data", "[vision][pose]") {
+  const PinholeCamera camera = StandardCamera();
+  const auto poster = Grid(750, 600, 75);
+  const Eigen::Isometry3d truth = CeilingCamera({120, 40, 1300}, -1.2, 0.2, 0.0);
+  std::mt19937 rng(13);
+  MotionPrior prior;
+  prior.predicted_room_from_camera = CeilingCamera({170, 40, 1300}, -1.0, 0.2, 0.0);  // 50 mm, 11 deg away
+  const TrocarPose pose = EstimatePlanarPose(Observe(poster, camera, truth, 0.15, rng), camera, {}, prior);
+  REQUIRE(pose.status == PoseStatus::kOk);
+  CHECK(RotationErrorDeg(pose.room_from_camera, truth) < 0.05);
+  CHECK(PositionErrorMm(pose.room_from_camera, truth) < 1.0);
+}
+
+TEST_CASE("outliers are absorbed by the robust loss", "[vision][pose]") {
+  const PinholeCamera camera = StandardCamera();
+  const auto poster = Grid(750, 600, 75);
+  const Eigen::Isometry3d truth = CeilingCamera({-60, 200, 1500}, 2.0, -0.1, 0.25);
+  std::mt19937 rng(17);
+  auto obs = Observe(poster, camera, truth, 0.15, rng);
+  REQUIRE(obs.size() > 40);
+  for (std::size_t i = 0; i < obs.size(); i += 10) obs[i].observed_px += Eigen::Vector2d(25, -18);  // 10 % wrong
+  const TrocarPose pose = EstimatePlanarPose(obs, camera);
+  REQUIRE(pose.valid());
+  CHECK(RotationErrorDeg(pose.room_from_camera, truth) < 0.1);
+  CHECK(PositionErrorMm(pose.room_from_camera, truth) < 2.0);
+  CHECK(pose.inliers <= static_cast<int>(obs.size() - obs.size() / 10));
+}
+
+TEST_CASE("too few or collinear points give no pose, not a crash", "[vision][pose]") {
+  const PinholeCamera camera = StandardCamera();
+  const Eigen::Isometry3d truth = CeilingCamera({0, 0, 1400}, 0.0, 0.0, 0.0);
+  std::mt19937 rng(1);
+  const auto three = Observe({{0, 0, 0}, {100, 0, 0}, {0, 100, 0}}, camera, truth, 0.1, rng);
+  CHECK(EstimatePlanarPose(three, camera).status == PoseStatus::kLost);
+  const auto line = Observe({{0, 0, 0}, {100, 0, 0}, {200, 0, 0}, {300, 0, 0}, {-100, 0, 0}}, camera, truth, 0.1, rng);
+  CHECK(EstimatePlanarPose(line, camera).status != PoseStatus::kOk);
+  CHECK_THROWS_AS(EstimatePlanarPose({{{0, 0, 5}, {1, 1}}, {{1, 0, 0}, {2, 1}}, {{0, 1, 0}, {1, 2}}, {{1, 1, 0}, {2, 2}}}, camera),
+                  std::invalid_argument);
+}

@@ -1,0 +1,253 @@
+// Camera pose from a flat ceiling target.
+//
+// Unknowns: room_from_camera = (R, c), R as an angle-axis vector w (camera axes in the room), c the camera
+// centre in the room (mm). A target point P (room, z = 0) is seen at
+//   p_in_camera = R^T (P - c),   r_i = project(p_in_camera) - observed_px          (2 residuals, px)
+// with the full distorted camera model. With a motion prior (R0, c0, sigma_w, sigma_c):
+//   r_rot = log(R0^T R) / sigma_w,   r_pos = (c - c0) / sigma_c                      (3 + 3 residuals)
+// under a Cauchy loss of scale 1 (one sigma), so that a prior the data contradicts fades instead of pulling.
+// Cost: sum_i huber(|r_i|^2) + cauchy(|r_rot|^2 + |r_pos|^2), minimised by Levenberg-Marquardt from
+// each of the two solutions of IPPE (Collins and Bartoli 2014) on undistorted points; a flat target seen
+// at a small angle has two poses that fit nearly as well, so both are refined and compared.
+// Covariance: sigma^2 (J^T J)^-1 at the optimum, sigma^2 the inlier residual variance.
+#include "vision/trocar/planar_pose.h"
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include <Eigen/Dense>
+#include <opencv2/calib3d.hpp>
+#include <stdexcept>
+
+namespace st::vision {
+
+const char* ToString(PoseStatus status) {
+  switch (status) {
+    case PoseStatus::kOk: return "ok";
+    case PoseStatus::kAmbiguous: return "ambiguous";
+    case PoseStatus::kLost: return "lost";
+  }
+  return "lost";
+}
+
+std::string PlanarPoseOptions::Check() const {
+  if (!(huber_px > 0)) return "huber_px must be positive";
+  if (!(ambiguity_cost_ratio >= 1)) return "ambiguity_cost_ratio must be at least 1";
+  if (!(inlier_px > 0)) return "inlier_px must be positive";
+  if (max_iterations < 1) return "max_iterations must be positive";
+  return "";
+}
+
+namespace {
+
+struct TargetPointResidual {
+  TargetPointResidual(const Eigen::Vector3d& p, const Eigen::Vector2d& obs, const PinholeCamera* cam)
+      : p_in_room(p), observed_px(obs), camera(cam) {}
+
+  template <typename T>
+  bool operator()(const T* const angle_axis, const T* const centre_mm, T* residual) const {
+    const T d[3] = {T(p_in_room.x()) - centre_mm[0], T(p_in_room.y()) - centre_mm[1], T(p_in_room.z()) - centre_mm[2]};
+    const T inverse[3] = {-angle_axis[0], -angle_axis[1], -angle_axis[2]};
+    T p_in_camera[3];
+    ceres::AngleAxisRotatePoint(inverse, d, p_in_camera);
+    if (p_in_camera[2] <= T(1e-6)) return false;  // behind the camera: reject the step
+    T px[2];
+    camera->project(p_in_camera, px);
+    residual[0] = px[0] - T(observed_px.x());
+    residual[1] = px[1] - T(observed_px.y());
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Vector3d& p, const Eigen::Vector2d& obs, const PinholeCamera* cam) {
+    return new ceres::AutoDiffCostFunction<TargetPointResidual, 2, 3, 3>(new TargetPointResidual(p, obs, cam));
+  }
+
+  Eigen::Vector3d p_in_room;
+  Eigen::Vector2d observed_px;
+  const PinholeCamera* camera;
+};
+
+struct MotionPriorResidual {
+  MotionPriorResidual(const MotionPrior& prior) : sigma_w(prior.rotation_sigma_rad), sigma_c(prior.position_sigma_mm) {
+    const Eigen::Matrix3d R0t = prior.predicted_room_from_camera.linear().transpose();
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) R0_transpose[3 * r + k] = R0t(r, k);
+    c0 = prior.predicted_room_from_camera.translation();
+  }
+
+  template <typename T>
+  bool operator()(const T* const angle_axis, const T* const centre_mm, T* residual) const {
+    T R[9];  // column-major
+    ceres::AngleAxisToRotationMatrix(angle_axis, R);
+    T M[9];  // R0^T R, column-major
+    for (int col = 0; col < 3; ++col)
+      for (int row = 0; row < 3; ++row) {
+        T s(0);
+        for (int k = 0; k < 3; ++k) s += T(R0_transpose[3 * row + k]) * R[3 * col + k];
+        M[3 * col + row] = s;
+      }
+    T w[3];
+    ceres::RotationMatrixToAngleAxis(M, w);
+    for (int i = 0; i < 3; ++i) {
+      residual[i] = w[i] / T(sigma_w);
+      residual[3 + i] = (centre_mm[i] - T(c0[i])) / T(sigma_c);
+    }
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const MotionPrior& prior) {
+    return new ceres::AutoDiffCostFunction<MotionPriorResidual, 6, 3, 3>(new MotionPriorResidual(prior));
+  }
+
+  double R0_transpose[9];  // row-major
+  Eigen::Vector3d c0;
+  double sigma_w, sigma_c;
+};
+
+struct Candidate {
+  double angle_axis[3];
+  double centre_mm[3];
+  double cost = 0;        // total, including the prior
+  double data_cost = 0;   // reprojection part only
+  bool ok = false;
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  double rms_px = 0;
+  int inliers = 0;
+};
+
+Eigen::Isometry3d ToIsometry(const double* angle_axis, const double* centre_mm) {
+  double R[9];
+  ceres::AngleAxisToRotationMatrix(angle_axis, R);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Map<const Eigen::Matrix3d>(R);  // Ceres writes column-major
+  T.translation() = Eigen::Vector3d(centre_mm[0], centre_mm[1], centre_mm[2]);
+  return T;
+}
+
+void Refine(Candidate& c, const std::vector<PlanarCorrespondence>& points, const PinholeCamera& camera,
+            const PlanarPoseOptions& options, const std::optional<MotionPrior>& prior) {
+  ceres::Problem::Options problem_options;
+  ceres::Problem problem(problem_options);
+  std::vector<ceres::ResidualBlockId> data_blocks;
+  for (const auto& p : points)
+    data_blocks.push_back(problem.AddResidualBlock(TargetPointResidual::Create(p.p_in_room, p.observed_px, &camera),
+                                                   new ceres::HuberLoss(options.huber_px), c.angle_axis, c.centre_mm));
+  if (prior) problem.AddResidualBlock(MotionPriorResidual::Create(*prior), new ceres::CauchyLoss(1.0), c.angle_axis, c.centre_mm);
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = options.max_iterations;
+  solver.num_threads = 1;
+  solver.logging_type = ceres::SILENT;
+  solver.function_tolerance = 1e-10;
+  solver.parameter_tolerance = 1e-10;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost)) return;
+
+  ceres::Problem::EvaluateOptions eval;
+  eval.residual_blocks = data_blocks;
+  eval.apply_loss_function = false;
+  std::vector<double> residuals;
+  ceres::CRSMatrix jacobian;
+  if (!problem.Evaluate(eval, nullptr, &residuals, nullptr, &jacobian)) return;
+  double ss = 0, ss_inliers = 0;
+  int inliers = 0;
+  for (std::size_t i = 0; i + 1 < residuals.size(); i += 2) {
+    const double e2 = residuals[i] * residuals[i] + residuals[i + 1] * residuals[i + 1];
+    ss += e2;
+    if (e2 <= options.inlier_px * options.inlier_px) {
+      ss_inliers += e2;
+      ++inliers;
+    }
+  }
+  c.cost = summary.final_cost;
+  eval.apply_loss_function = true;
+  problem.Evaluate(eval, &c.data_cost, nullptr, nullptr, nullptr);
+  c.inliers = inliers;
+  c.rms_px = inliers > 0 ? std::sqrt(ss_inliers / inliers) : std::sqrt(ss / std::max<std::size_t>(1, residuals.size() / 2));
+  // J^T J from the sparse Jacobian (rows: residuals, columns: 3 rotation + 3 centre).
+  Eigen::Matrix<double, 6, 6> JtJ = Eigen::Matrix<double, 6, 6>::Zero();
+  for (int r = 0; r < jacobian.num_rows; ++r) {
+    Eigen::Matrix<double, 6, 1> row = Eigen::Matrix<double, 6, 1>::Zero();
+    for (int k = jacobian.rows[r]; k < jacobian.rows[r + 1]; ++k) row[jacobian.cols[k]] = jacobian.values[k];
+    JtJ += row * row.transpose();
+  }
+  const int dof = std::max(1, 2 * static_cast<int>(points.size()) - 6);
+  const double sigma2 = std::max(ss_inliers, 1e-12) / dof;
+  Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(JtJ);
+  if (lu.rank() < 6) return;
+  c.covariance = sigma2 * lu.inverse();
+  c.ok = true;
+}
+
+}  // namespace
+
+TrocarPose EstimatePlanarPose(const std::vector<PlanarCorrespondence>& points, const PinholeCamera& camera,
+                              const PlanarPoseOptions& options, const std::optional<MotionPrior>& prior) {
+  if (const std::string problem = options.Check(); !problem.empty()) throw std::invalid_argument("planar pose: " + problem);
+  TrocarPose result;
+  result.points = static_cast<int>(points.size());
+  if (points.size() < 4) return result;
+  for (const auto& p : points)
+    if (std::abs(p.p_in_room.z()) > 1e-9) throw std::invalid_argument("planar pose: target points must lie on z = 0");
+
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> normalized;
+  for (const auto& p : points) {
+    object.emplace_back(p.p_in_room.x(), p.p_in_room.y(), 0.0);
+    const Eigen::Vector2d n = camera.undistort_to_normalized(p.observed_px);
+    normalized.emplace_back(n.x(), n.y());
+  }
+  std::vector<cv::Mat> rvecs, tvecs;
+  try {
+    cv::solvePnPGeneric(object, normalized, cv::Matx33d::eye(), cv::noArray(), rvecs, tvecs, false, cv::SOLVEPNP_IPPE);
+  } catch (const cv::Exception&) {
+    return result;  // collinear or otherwise degenerate layout
+  }
+  if (rvecs.empty()) return result;
+
+  std::vector<Candidate> candidates;
+  for (std::size_t k = 0; k < rvecs.size(); ++k) {
+    // IPPE gives camera_from_room (r, t); the unknowns are room_from_camera's rotation and camera centre.
+    cv::Matx33d Rcr;
+    cv::Rodrigues(rvecs[k], Rcr);
+    const cv::Vec3d t(tvecs[k]);
+    const cv::Matx33d Rrc = Rcr.t();
+    const cv::Vec3d centre = -(Rrc * t);
+    cv::Vec3d w;
+    cv::Rodrigues(Rrc, w);
+    Candidate c;
+    for (int i = 0; i < 3; ++i) {
+      c.angle_axis[i] = w[i];
+      c.centre_mm[i] = centre[i];
+    }
+    Refine(c, points, camera, options, prior);
+    if (c.ok) candidates.push_back(c);
+  }
+  if (candidates.empty()) return result;
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+  const Candidate& best = candidates.front();
+  result.status = PoseStatus::kOk;
+  result.room_from_camera = ToIsometry(best.angle_axis, best.centre_mm);
+  result.covariance = best.covariance;
+  result.rms_px = best.rms_px;
+  result.inliers = best.inliers;
+  if (candidates.size() > 1) {
+    const Candidate& other = candidates[1];
+    const Eigen::Isometry3d other_pose = ToIsometry(other.angle_axis, other.centre_mm);
+    // Both starts may refine into one minimum; only a second minimum at least a degree (or 10 mm) away
+    // is a real alternative. Mirror solutions closer than that are the same pose for every consumer.
+    const bool distinct = (other_pose.translation() - result.room_from_camera.translation()).norm() > 10.0 ||
+                          Eigen::AngleAxisd(other_pose.linear().transpose() * result.room_from_camera.linear()).angle() >
+                              M_PI / 180.0;
+    if (distinct && other.cost <= options.ambiguity_cost_ratio * std::max(best.cost, 1e-9)) {
+      result.alternative = other_pose;
+      // With a prior the costs already include it: a close call means the data and the prior agree with
+      // both, which is genuinely ambiguous; without one, the data alone could not decide.
+      result.status = PoseStatus::kAmbiguous;
+    }
+  }
+  return result;
+}
+
+}  // namespace st::vision

@@ -1,0 +1,49 @@
+// Camera pose from points of a flat ceiling target (z = 0 in the room), both solutions of the
+// flat-target ambiguity exposed, refined over all points with a robust loss and a soft motion prior.
+// Thread-safety: free function on values; safe from any thread.
+#pragma once
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vision/camera/camera_model.h"
+#include "vision/trocar/trocar_pose.h"
+
+namespace st::vision {
+
+struct PlanarCorrespondence {
+  Eigen::Vector3d p_in_room;    // on the target, mm; z must be 0
+  Eigen::Vector2d observed_px;  // distorted pixel where the camera saw it
+};
+
+// Where the previous frames say the camera should be now, and how far it may plausibly have moved.
+// A soft prior: a frame that disagrees strongly (a bump, a loss and re-acquisition) follows the data.
+struct MotionPrior {
+  Eigen::Isometry3d predicted_room_from_camera = Eigen::Isometry3d::Identity();
+  // 1-sigma motion per frame. The published Smart-Trocar bound is 5 mm and 4 degrees per frame at 30 Hz.
+  double rotation_sigma_rad = 4.0 * 3.14159265358979 / 180.0;
+  double position_sigma_mm = 5.0;
+};
+
+struct PlanarPoseOptions {
+  // Huber loss scale, pixels: residuals beyond it count linearly, so one wrong point cannot drag the pose.
+  // Sub-pixel corners under standard noise sit well inside 1 px.
+  double huber_px = 1.0;
+  // The second flat-target solution is reported as an alternative, and the pose as ambiguous, when its
+  // cost is within this factor of the best one and no prior tells them apart.
+  double ambiguity_cost_ratio = 2.0;
+  // Points whose final residual is above this are not inliers (they still enter the robust fit).
+  double inlier_px = 3.0;
+  int max_iterations = 25;
+  std::string Check() const;
+};
+
+// Needs at least 4 points, not all on one line. Returns status kLost when the points cannot give a pose
+// (degenerate layout, solver failure), never throws for ordinary data; throws std::invalid_argument for
+// broken contracts (bad options, points off the z = 0 plane).
+TrocarPose EstimatePlanarPose(const std::vector<PlanarCorrespondence>& points, const PinholeCamera& camera,
+                              const PlanarPoseOptions& options = {},
+                              const std::optional<MotionPrior>& prior = std::nullopt);
+
+}  // namespace st::vision

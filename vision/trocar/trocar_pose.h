@@ -1,0 +1,31 @@
+// The per-frame answer of every ceiling target (poster crosses, ArUco boards, natural features): where
+// the trocar camera is in the room and how much to trust it.
+// Thread-safety: a plain value.
+#pragma once
+#include <Eigen/Geometry>
+#include <optional>
+
+namespace st::vision {
+
+enum class PoseStatus {
+  kOk,         // one solution, well determined
+  kAmbiguous,  // the flat-target ambiguity could not be settled: `alternative` fits nearly as well
+  kLost,       // no pose in this frame
+};
+
+const char* ToString(PoseStatus status);
+
+struct TrocarPose {
+  PoseStatus status = PoseStatus::kLost;
+  // Camera frame (OpenCV: x right, y down, z forward) into the room frame (poster: z down into the room).
+  Eigen::Isometry3d room_from_camera = Eigen::Isometry3d::Identity();
+  // Covariance of [rotation (angle-axis increment of room_from_camera, rad); camera centre in room (mm)].
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  double rms_px = 0.0;  // RMS reprojection error of the inlier points
+  int points = 0;       // feature points used
+  int inliers = 0;      // points within the robust loss's core
+  std::optional<Eigen::Isometry3d> alternative;  // the other flat-target solution, when it was close
+  bool valid() const { return status != PoseStatus::kLost; }
+};
+
+}  // namespace st::vision
