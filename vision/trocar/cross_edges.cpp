@@ -1,0 +1,109 @@
+#include "vision/trocar/cross_edges.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+namespace st::vision {
+
+namespace {
+
+// Bilinear brightness; the caller keeps (x, y) at least one pixel inside the image.
+inline double Sample(const cv::Mat& grey, double x, double y) {
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const double fx = x - x0, fy = y - y0;
+  const std::uint8_t* r0 = grey.ptr<std::uint8_t>(y0) + x0;
+  const std::uint8_t* r1 = r0 + grey.step[0];
+  return (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
+}
+
+struct Line {
+  Eigen::Vector2d point, direction;  // direction unit
+};
+
+}  // namespace
+
+std::optional<std::array<Eigen::Vector2d, 12>> RefineCrossCorners(const cv::Mat& grey,
+                                                                  const std::array<Eigen::Vector2d, 12>& v,
+                                                                  const CrossEdgeOptions& o) {
+  CV_Assert(grey.type() == CV_8UC1);
+  // Orientation: the outward normal of edge (a -> b) is its direction turned away from the polygon.
+  double area2 = 0;
+  for (int i = 0; i < 12; ++i) {
+    const auto& a = v[i];
+    const auto& b = v[(i + 1) % 12];
+    area2 += a.x() * b.y() - b.x() * a.y();
+  }
+  const double outward_sign = area2 > 0 ? 1.0 : -1.0;
+  const double margin = o.search_px + 2.0;
+  for (const auto& p : v)
+    if (p.x() < margin || p.y() < margin || p.x() > grey.cols - 1 - margin || p.y() > grey.rows - 1 - margin)
+      return std::nullopt;
+
+  constexpr double kStep = 0.5;  // sampling step along the normal, pixels
+  const int half = static_cast<int>(std::ceil(o.search_px / kStep));
+  std::array<Line, 12> lines;
+  std::vector<double> profile(2 * half + 3);
+  std::vector<Eigen::Vector2d> points;
+  for (int e = 0; e < 12; ++e) {
+    const Eigen::Vector2d a = v[e], b = v[(e + 1) % 12];
+    const double length = (b - a).norm();
+    if (length < 3.0) return std::nullopt;
+    const Eigen::Vector2d d = (b - a) / length;
+    // For counter-clockwise vertices (positive area in these coordinates) the outside is on the right.
+    const Eigen::Vector2d outward = outward_sign * Eigen::Vector2d(d.y(), -d.x());
+    points.clear();
+    for (int s = 0; s < o.stations; ++s) {
+      const double f = o.corner_clearance + (1 - 2 * o.corner_clearance) * (o.stations == 1 ? 0.5 : s / (o.stations - 1.0));
+      const Eigen::Vector2d c = a + f * length * d;
+      // Profile from outside (paper) to inside (outline), one sample beyond each end for the derivative.
+      for (int k = -half - 1; k <= half + 1; ++k) {
+        const Eigen::Vector2d p = c - (k * kStep) * outward;
+        profile[k + half + 1] = Sample(grey, p.x(), p.y());
+      }
+      // Strongest fall in brightness going inwards.
+      int best = -1;
+      double best_drop = 0;
+      for (int k = 1; k + 1 < static_cast<int>(profile.size()); ++k) {
+        const double drop = profile[k - 1] - profile[k + 1];
+        if (drop > best_drop) {
+          best_drop = drop;
+          best = k;
+        }
+      }
+      if (best < 2 || best + 2 >= static_cast<int>(profile.size())) continue;  // at the window's end: not found
+      if (profile[0] - profile[profile.size() - 1] < o.min_contrast && best_drop < o.min_contrast) continue;
+      const double dm = profile[best - 2] - profile[best], d0 = best_drop, dp = profile[best] - profile[best + 2];
+      const double denom = dm - 2 * d0 + dp;
+      const double offset = std::abs(denom) > 1e-9 ? 0.5 * (dm - dp) / denom : 0.0;
+      const double k_edge = (best - half - 1) + std::clamp(offset, -0.5, 0.5);
+      points.push_back(c - (k_edge * kStep) * outward);
+    }
+    if (static_cast<int>(points.size()) < o.min_stations) return std::nullopt;
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& p : points) mean += p;
+    mean /= static_cast<double>(points.size());
+    Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+    for (const auto& p : points) scatter += (p - mean) * (p - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
+    const Eigen::Vector2d direction = eig.eigenvectors().col(1);
+    const double rms = std::sqrt(std::max(0.0, eig.eigenvalues()(0)) / static_cast<double>(points.size()));
+    // An edge more than ~18 degrees off its expected direction is something else (an occluder's edge).
+    if (rms > o.max_fit_rms_px || std::abs(direction.dot(d)) < 0.95) return std::nullopt;
+    lines[e] = {mean, direction};
+  }
+  std::array<Eigen::Vector2d, 12> out;
+  for (int i = 0; i < 12; ++i) {
+    // Corner i is where edge i-1 (ending at it) meets edge i (starting at it).
+    const Line& l1 = lines[(i + 11) % 12];
+    const Line& l2 = lines[i];
+    Eigen::Matrix2d A;
+    A << l1.direction, -l2.direction;
+    if (std::abs(A.determinant()) < 0.2) return std::nullopt;  // nearly parallel: not a cross corner
+    const Eigen::Vector2d t = A.colPivHouseholderQr().solve(l2.point - l1.point);
+    out[i] = l1.point + t(0) * l1.direction;
+    if ((out[i] - v[i]).norm() > o.search_px + 1.0) return std::nullopt;
+  }
+  return out;
+}
+
+}  // namespace st::vision
