@@ -1,0 +1,25 @@
+// The session-level metrics that reports, cohorts and scores use, in one table: name, unit, which way is
+// better, and what to practise when a trainee is behind experts on it. Formulas: instrument_metrics.h,
+// bimanual.h and attention.h; session_metrics.h says how instruments are combined.
+// Thread-safety: constant data; safe from any thread.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace st::analytics {
+
+enum class Better { kLower, kHigher, kNeither };
+
+struct MetricInfo {
+  std::string name;     // JSON key, e.g. "path_length_mm"
+  std::string unit;     // "mm", "s", "1"
+  Better better;        // direction of skill; kNeither is not used for advice
+  std::string label;    // short human name, e.g. "path length"
+  std::string advice;   // what to practise when behind
+};
+
+const std::vector<MetricInfo>& MetricCatalog();
+// nullptr when the name is not in the catalogue.
+const MetricInfo* FindMetric(const std::string& name);
+
+}  // namespace st::analytics

@@ -1,0 +1,112 @@
+#include "analytics/metrics/session_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+#include "analytics/metrics/metric_catalog.h"
+
+namespace st::analytics {
+
+std::string SessionMetricsOptions::Check() const {
+  if (auto why = trajectory.Check(); !why.empty()) return "trajectory: " + why;
+  if (auto why = metrics.Check(); !why.empty()) return "metrics: " + why;
+  return {};
+}
+
+std::optional<double> SessionMetrics::find(const std::string& name) const {
+  for (const auto& v : summary)
+    if (v.name == name) return v.value;
+  return std::nullopt;
+}
+
+namespace {
+
+std::map<std::string, double> Summarise(const std::vector<InstrumentMetrics>& ins, std::int64_t span_us) {
+  std::map<std::string, double> out;
+  if (ins.empty()) return out;
+  double present = 0, path = 0, intent = 0;
+  for (const auto& m : ins) present += m.present_time_s, path += m.path_length_mm, intent += m.economy_of_motion * m.path_length_mm;
+  out["completion_time_s"] = static_cast<double>(span_us) * 1e-6;
+  out["path_length_mm"] = path;
+  if (path > 0) out["economy_of_motion"] = intent / path;
+  if (present > 0) out["mean_speed_mm_s"] = path / present;
+  // Sums over the instruments that know the quantity.
+  auto sum = [&](const char* name, double InstrumentMetrics::*field) {
+    double s = 0;
+    bool any = false;
+    for (const auto& m : ins)
+      if (std::isfinite(m.*field)) s += m.*field, any = true;
+    if (any) out[name] = s;
+  };
+  sum("depth_path_mm", &InstrumentMetrics::depth_path_mm);
+  sum("angular_path_rad", &InstrumentMetrics::angular_path_rad);
+  sum("gripper_path_rad", &InstrumentMetrics::gripper_path_rad);
+  sum("submovements", &InstrumentMetrics::submovements);
+  sum("idle_time_s", &InstrumentMetrics::idle_time_s);
+  double peak = 0;
+  for (const auto& m : ins) peak = std::max(peak, m.peak_speed_mm_s);
+  out["peak_speed_mm_s"] = peak;
+  // Means weighted by tracked time.
+  auto weighted = [&](const char* name, double InstrumentMetrics::*field) {
+    double s = 0, w = 0;
+    for (const auto& m : ins)
+      if (std::isfinite(m.*field) && m.present_time_s > 0) s += m.*field * m.present_time_s, w += m.present_time_s;
+    if (w > 0) out[name] = s / w;
+  };
+  weighted("mean_acceleration_mm_s2", &InstrumentMetrics::mean_acceleration_mm_s2);
+  weighted("log_dimensionless_jerk", &InstrumentMetrics::log_dimensionless_jerk);
+  weighted("jerk_rms_mm_s3", &InstrumentMetrics::jerk_rms_mm_s3);
+  weighted("sparc", &InstrumentMetrics::sparc);
+  weighted("mean_curvature_radius_mm", &InstrumentMetrics::mean_curvature_radius_mm);
+  weighted("bbox_area_mm2", &InstrumentMetrics::bbox_area_mm2);
+  weighted("hull_area_mm2", &InstrumentMetrics::hull_area_mm2);
+  weighted("bbox_volume_mm3", &InstrumentMetrics::bbox_volume_mm3);
+  weighted("hf_energy_share", &InstrumentMetrics::hf_energy_share);
+  weighted("mean_distance_to_centre_mm", &InstrumentMetrics::mean_distance_to_centre_mm);
+  return out;
+}
+
+}  // namespace
+
+SessionMetrics ComputeSessionMetrics(const std::vector<InstrumentTrack>& tracks, const SessionMetricsOptions& options,
+                                     const std::optional<EegSignals>& eeg) {
+  if (const std::string why = options.Check(); !why.empty()) throw std::invalid_argument("session metrics options: " + why);
+  SessionMetrics out;
+  std::vector<Trajectory> trajectories;
+  std::int64_t first = std::numeric_limits<std::int64_t>::max(), last = std::numeric_limits<std::int64_t>::min();
+  for (const InstrumentTrack& track : tracks) {
+    if (track.size() == 0) continue;
+    trajectories.push_back(BuildTrajectory(track, options.trajectory));
+    out.instruments.push_back(ComputeInstrumentMetrics(trajectories.back(), options.metrics));
+    first = std::min(first, track.t_us.front());
+    last = std::max(last, track.t_us.back());
+  }
+  std::map<std::string, double> values = Summarise(out.instruments, out.instruments.empty() ? 0 : last - first);
+  if (const auto pair = SelectBimanualPair(trajectories)) {
+    out.bimanual = ComputeBimanual(trajectories[pair->first], trajectories[pair->second]);
+    if (out.bimanual) {
+      values["mean_inter_tip_distance_mm"] = out.bimanual->mean_inter_tip_distance_mm;
+      values["speed_correlation"] = out.bimanual->speed_correlation;
+      values["dominant_hand_share"] = out.bimanual->dominant_hand_share;
+    }
+  }
+  if (eeg) {
+    out.attention_meditation_similarity = AttentionMeditationSimilarity(*eeg);
+    values["attention_meditation_similarity"] = *out.attention_meditation_similarity;
+  }
+  for (const MetricInfo& info : MetricCatalog()) {
+    const auto it = values.find(info.name);
+    if (it != values.end() && std::isfinite(it->second)) out.summary.push_back({info.name, it->second});
+  }
+  return out;
+}
+
+SessionMetrics ComputeSessionMetrics(const std::vector<InstrumentSample>& samples, const SessionMetricsOptions& options,
+                                     const std::optional<EegSignals>& eeg) {
+  return ComputeSessionMetrics(TracksFromSamples(samples), options, eeg);
+}
+
+}  // namespace st::analytics
