@@ -1,0 +1,39 @@
+// Replays one annotated procedure second by second with its phase changes as the observed events, and
+// measures the remaining-time prediction against the truth and against the naive baseline
+// (mean total duration minus elapsed, floored at zero). This is the core of `smart-trocar eval phases`.
+// Thread-safety: a free function on values.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "analytics/timeline/anomaly_rules.h"
+#include "analytics/timeline/remaining_time.h"
+
+namespace st::analytics {
+
+struct PhaseStartError {
+  std::string phase;
+  double t_s = 0.0;               // since the procedure start
+  double error_s = 0.0;           // predicted minus true remaining, at the phase's first second
+  double baseline_error_s = 0.0;
+};
+
+struct ReplayResult {
+  std::vector<double> abs_error_s;           // one per replayed second
+  std::vector<double> baseline_abs_error_s;  // idem
+  std::vector<PhaseStartError> phase_starts;
+  std::map<std::string, int> alert_counts;   // rule -> firings
+};
+
+struct ReplayOptions {
+  double step_s = 1.0;  // replay step, seconds
+  AnomalyOptions anomalies;
+  RemainingTimeOptions remaining;
+  std::string Check() const;
+};
+
+ReplayResult ReplayAnnotation(const ProcedureModel& model, const PhaseAnnotation& annotation,
+                              const ReplayOptions& options = {});
+
+}  // namespace st::analytics

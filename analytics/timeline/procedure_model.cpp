@@ -1,0 +1,158 @@
+#include "analytics/timeline/procedure_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+namespace st::analytics {
+
+int ProcedureModel::PhaseIndex(const std::string& phase) const {
+  for (std::size_t i = 0; i < phases.size(); ++i)
+    if (phases[i].name == phase) return static_cast<int>(i);
+  return -1;
+}
+
+std::string ProcedureModel::Check() const {
+  if (phases.empty()) return "procedure model '" + name + "' has no phases";
+  std::set<std::string> names;
+  for (const auto& p : phases) {
+    if (p.name.empty()) return "a phase of '" + name + "' has no name";
+    if (!names.insert(p.name).second) return "phase '" + p.name + "' appears twice in '" + name + "'";
+    if (!(p.duration.log_sd > 0) || !std::isfinite(p.duration.log_mean))
+      return "phase '" + p.name + "' needs a finite log_mean and a positive log_sd";
+    if (!(p.gap.log_sd > 0) || !std::isfinite(p.gap.log_mean)) return "gap after '" + p.name + "' needs a positive log_sd";
+    if (!(p.presence > 0 && p.presence <= 1)) return "phase '" + p.name + "' presence must be in (0, 1]";
+    if (!(p.gap_presence >= 0 && p.gap_presence <= 1)) return "phase '" + p.name + "' gap_presence must be in [0, 1]";
+    for (const auto& [type, prob] : p.signature)
+      if (!(prob >= 0 && prob <= 1)) return "phase '" + p.name + "' signature of '" + type + "' must be in [0, 1]";
+  }
+  if (!(procedure_effect_sd >= 0) || !std::isfinite(procedure_effect_sd)) return "procedure_effect_sd must be >= 0";
+  if (!(total.log_sd > 0)) return "total duration needs a positive log_sd";
+  if (!(mean_total_s > 0)) return "mean_total_s must be positive";
+  return "";
+}
+
+std::string ModelLearningOptions::Check() const {
+  if (!(min_log_sd > 0)) return "min_log_sd must be positive";
+  if (!(min_gap_s >= 0)) return "min_gap_s must be >= 0";
+  return "";
+}
+
+ProcedureModel LearnProcedureModel(const std::vector<AnnotatedProcedure>& procedures, const std::string& name,
+                                   const ModelLearningOptions& options) {
+  if (const auto e = options.Check(); !e.empty()) throw std::invalid_argument(e);
+  struct Acc {
+    std::vector<double> durations, gaps, relative_starts;
+    int occurrences = 0;
+  };
+  std::map<std::string, Acc> acc;
+  std::vector<double> totals;
+  std::vector<std::vector<std::pair<std::string, double>>> logs_per_annotation;  // (phase, ln duration)
+  for (const auto& proc : procedures)
+    for (const auto& ann : proc.annotations) {
+      const auto segs = Normalise(ann, options.min_gap_s);
+      const double total = segs.back().end_s;
+      if (!(total > 0)) continue;
+      totals.push_back(total);
+      std::set<std::string> seen;
+      std::vector<std::pair<std::string, double>> logs;
+      for (const auto& s : segs) {
+        auto& a = acc[s.phase];
+        if (s.gap) {
+          a.gaps.push_back(s.end_s - s.start_s);
+          continue;
+        }
+        a.durations.push_back(s.end_s - s.start_s);
+        a.relative_starts.push_back(s.start_s / total);
+        if (seen.insert(s.phase).second) ++a.occurrences;
+        logs.emplace_back(s.phase, std::log(std::max(s.end_s - s.start_s, 1.0)));
+      }
+      logs_per_annotation.push_back(std::move(logs));
+    }
+  if (totals.empty()) throw std::invalid_argument("no annotated procedure to learn '" + name + "' from");
+
+  ProcedureModel model;
+  model.name = name;
+  model.source = "learned from " + std::to_string(procedures.size()) + " procedures, " +
+                 std::to_string(totals.size()) + " annotations";
+  const double n_ann = static_cast<double>(totals.size());
+  std::vector<std::pair<double, std::string>> order;
+  for (const auto& [phase, a] : acc) {
+    if (a.durations.empty()) continue;
+    double mean_rel = 0;
+    for (double r : a.relative_starts) mean_rel += r;
+    order.emplace_back(mean_rel / static_cast<double>(a.relative_starts.size()), phase);
+  }
+  std::sort(order.begin(), order.end());
+  for (const auto& [rel, phase] : order) {
+    const auto& a = acc[phase];
+    PhaseModel p;
+    p.name = phase;
+    p.duration = LogNormal::Fit(a.durations, options.min_log_sd);
+    p.presence = std::min(1.0, a.occurrences / n_ann);
+    p.gap_presence = std::min(1.0, static_cast<double>(a.gaps.size()) / static_cast<double>(a.durations.size()));
+    if (!a.gaps.empty()) p.gap = LogNormal::Fit(a.gaps, options.min_log_sd);
+    model.phases.push_back(std::move(p));
+  }
+  // Pace effect by one-way random-effects ANOVA on log durations: between-procedure variance of the mean
+  // log residual minus the part the within-procedure scatter explains.
+  std::vector<double> means;
+  double within = 0, nbar = 0;
+  int within_n = 0;
+  for (const auto& logs : logs_per_annotation) {
+    if (logs.empty()) continue;
+    std::vector<double> r;
+    for (const auto& [phase, l] : logs) r.push_back(l - model.phases[model.PhaseIndex(phase)].duration.log_mean);
+    double m = 0;
+    for (double x : r) m += x;
+    m /= static_cast<double>(r.size());
+    means.push_back(m);
+    nbar += static_cast<double>(r.size());
+    if (r.size() > 1) {
+      double ss = 0;
+      for (double x : r) ss += (x - m) * (x - m);
+      within += ss / static_cast<double>(r.size() - 1);
+      ++within_n;
+    }
+  }
+  if (means.size() > 2 && within_n > 0) {
+    nbar /= static_cast<double>(means.size());
+    double mm = 0;
+    for (double m : means) mm += m;
+    mm /= static_cast<double>(means.size());
+    double between = 0;
+    for (double m : means) between += (m - mm) * (m - mm);
+    between /= static_cast<double>(means.size() - 1);
+    model.procedure_effect_sd = std::sqrt(std::max(between - within / within_n / nbar, 0.0));
+  }
+  model.total = LogNormal::Fit(totals, options.min_log_sd);
+  double sum = 0;
+  for (double t : totals) sum += t;
+  model.mean_total_s = sum / n_ann;
+  return model;
+}
+
+void LearnSignatures(const std::vector<LabelledStep>& steps, ProcedureModel* model) {
+  if (model == nullptr) throw std::invalid_argument("LearnSignatures needs a model");
+  std::map<std::string, std::map<std::string, double>> counts;
+  std::map<std::string, double> totals;
+  std::set<std::string> all_types;
+  for (const auto& s : steps) {
+    if (model->PhaseIndex(s.phase) < 0) throw std::invalid_argument("labelled step of unknown phase '" + s.phase + "'");
+    totals[s.phase] += 1;
+    std::set<std::string> uniq(s.types.begin(), s.types.end());
+    for (const auto& t : uniq) {
+      counts[s.phase][t] += 1;
+      all_types.insert(t);
+    }
+  }
+  for (auto& p : model->phases) {
+    const double n = totals[p.name];
+    if (n == 0) continue;
+    p.signature.clear();
+    for (const auto& t : all_types) p.signature[t] = (counts[p.name][t] + 0.5) / (n + 1.0);
+  }
+}
+
+}  // namespace st::analytics

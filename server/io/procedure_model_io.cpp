@@ -1,0 +1,123 @@
+#include "server/io/procedure_model_io.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "server/embedded.h"
+
+namespace st::server {
+
+using nlohmann::json;
+
+namespace {
+
+[[noreturn]] void Fail(const std::string& source, const std::string& field, const std::string& what) {
+  throw std::invalid_argument(source + ": " + field + " " + what);
+}
+
+double Number(const json& j, const char* key, const std::string& source, const std::string& where,
+              std::optional<double> fallback = std::nullopt) {
+  if (!j.contains(key)) {
+    if (fallback) return *fallback;
+    Fail(source, where + key, "is missing");
+  }
+  if (!j[key].is_number()) Fail(source, where + key, "must be a number");
+  return j[key].get<double>();
+}
+
+analytics::LogNormal Law(const json& j, const char* key, const std::string& source, const std::string& where,
+                         std::optional<analytics::LogNormal> fallback = std::nullopt) {
+  if (!j.contains(key)) {
+    if (fallback) return *fallback;
+    Fail(source, where + key, "is missing");
+  }
+  if (!j[key].is_object()) Fail(source, where + key, "must be an object with log_mean and log_sd");
+  const std::string w = where + key + ".";
+  return {Number(j[key], "log_mean", source, w), Number(j[key], "log_sd", source, w)};
+}
+
+json LawJson(const analytics::LogNormal& l) { return {{"log_mean", l.log_mean}, {"log_sd", l.log_sd}}; }
+
+}  // namespace
+
+analytics::ProcedureModel ParseProcedureModel(const std::string& text, const std::string& source) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw std::invalid_argument(source + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_object()) Fail(source, "the document", "must be a JSON object");
+  analytics::ProcedureModel m;
+  if (!j.contains("name") || !j["name"].is_string()) Fail(source, "name", "must be a string");
+  m.name = j["name"].get<std::string>();
+  if (j.contains("source") && j["source"].is_string()) m.source = j["source"].get<std::string>();
+  m.procedure_effect_sd = Number(j, "procedure_effect_sd", source, "", 0.0);
+  m.total = Law(j, "total", source, "");
+  m.mean_total_s = Number(j, "mean_total_s", source, "", m.total.Mean());
+  if (!j.contains("phases") || !j["phases"].is_array()) Fail(source, "phases", "must be an array");
+  for (std::size_t i = 0; i < j["phases"].size(); ++i) {
+    const json& p = j["phases"][i];
+    const std::string where = "phases[" + std::to_string(i) + "].";
+    if (!p.is_object()) Fail(source, where, "must be an object");
+    analytics::PhaseModel ph;
+    if (!p.contains("name") || !p["name"].is_string()) Fail(source, where + "name", "must be a string");
+    ph.name = p["name"].get<std::string>();
+    ph.duration = Law(p, "duration", source, where);
+    ph.presence = Number(p, "presence", source, where, 1.0);
+    ph.gap = Law(p, "gap", source, where, analytics::LogNormal{3.0, 1.0});
+    ph.gap_presence = Number(p, "gap_presence", source, where, 0.0);
+    if (p.contains("signature")) {
+      if (!p["signature"].is_object()) Fail(source, where + "signature", "must be an object of type: probability");
+      for (const auto& [type, prob] : p["signature"].items()) {
+        if (!prob.is_number()) Fail(source, where + "signature." + type, "must be a number");
+        ph.signature[type] = prob.get<double>();
+      }
+    }
+    m.phases.push_back(std::move(ph));
+  }
+  if (const auto e = m.Check(); !e.empty()) throw std::invalid_argument(source + ": " + e);
+  return m;
+}
+
+analytics::ProcedureModel ReadProcedureModel(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot open procedure model " + path.string());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ParseProcedureModel(ss.str(), path.string());
+}
+
+std::string ProcedureModelToJson(const analytics::ProcedureModel& m) {
+  json j;
+  j["name"] = m.name;
+  j["source"] = m.source;
+  j["procedure_effect_sd"] = m.procedure_effect_sd;
+  j["total"] = LawJson(m.total);
+  j["mean_total_s"] = m.mean_total_s;
+  j["phases"] = json::array();
+  for (const auto& p : m.phases) {
+    json pj = {{"name", p.name}, {"duration", LawJson(p.duration)}, {"presence", p.presence},
+               {"gap", LawJson(p.gap)}, {"gap_presence", p.gap_presence}, {"signature", json::object()}};
+    for (const auto& [type, prob] : p.signature) pj["signature"][type] = prob;
+    j["phases"].push_back(pj);
+  }
+  return j.dump(2) + "\n";
+}
+
+void WriteProcedureModel(const analytics::ProcedureModel& model, const std::filesystem::path& path) {
+  std::ofstream out(path);
+  if (!out) throw std::invalid_argument("cannot write " + path.string());
+  out << ProcedureModelToJson(model);
+  if (!out) throw std::runtime_error("failed writing " + path.string());
+}
+
+analytics::ProcedureModel DefaultCholecystectomyModel() {
+  const auto text = embedded_file("procedure_cholecystectomy.json");
+  if (!text) throw std::logic_error("procedure_cholecystectomy.json is not embedded in this build");
+  return ParseProcedureModel(std::string(*text), "embedded procedure_cholecystectomy.json");
+}
+
+}  // namespace st::server
