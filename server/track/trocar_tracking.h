@@ -1,0 +1,31 @@
+// `smart-trocar track` for trocar cameras: frames in, one pose CSV row per frame out.
+// Thread-safety: a free function; runs on the calling thread.
+#pragma once
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace st::server {
+
+struct TrocarTrackingJob {
+  std::filesystem::path camera;                 // camera file
+  std::optional<std::filesystem::path> poster;  // poster.json (cross target)
+  std::optional<std::string> aruco_area;        // "WxH" mm: the ArUco grid board designed for that area
+  std::optional<std::filesystem::path> video;   // exactly one of video / frames
+  std::optional<std::filesystem::path> frames;
+  double fps = 30.0;
+  bool tracking_mode = true;
+  std::filesystem::path out;  // pose CSV
+};
+
+struct TrocarTrackingSummary {
+  long long frames = 0;
+  long long valid = 0;
+};
+
+// Throws std::invalid_argument with a one-line message for bad inputs (unreadable frame, frame size
+// different from the camera file's, invalid map). The CSV is written to a temporary file and renamed,
+// so a failed run leaves no partial output.
+TrocarTrackingSummary RunTrocarTracking(const TrocarTrackingJob& job);
+
+}  // namespace st::server
