@@ -1,0 +1,83 @@
+#include "vision/render/planar_texture.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace st::vision {
+namespace {
+
+// 2 x 2 box average; an odd last row or column averages with itself (edge replication).
+cv::Mat HalfSize(const cv::Mat& src) {
+  const int w = (src.cols + 1) / 2, h = (src.rows + 1) / 2;
+  cv::Mat dst(h, w, CV_8UC3);
+  for (int j = 0; j < h; ++j) {
+    const auto* r0 = src.ptr<cv::Vec3b>(std::min(2 * j, src.rows - 1));
+    const auto* r1 = src.ptr<cv::Vec3b>(std::min(2 * j + 1, src.rows - 1));
+    auto* d = dst.ptr<cv::Vec3b>(j);
+    for (int i = 0; i < w; ++i) {
+      const int a = 2 * i, b = std::min(2 * i + 1, src.cols - 1);
+      for (int c = 0; c < 3; ++c) d[i][c] = static_cast<uchar>((r0[a][c] + r0[b][c] + r1[a][c] + r1[b][c] + 2) / 4);
+    }
+  }
+  return dst;
+}
+
+}  // namespace
+
+PlanarTexture::PlanarTexture(const cv::Mat& image, const Eigen::Vector2d& top_left_mm, double mm_per_texel)
+    : top_left_mm_(top_left_mm), mm_per_texel_(mm_per_texel), inv_mm_per_texel_(static_cast<float>(1.0 / mm_per_texel)) {
+  if (image.empty() || image.type() != CV_8UC3) throw std::invalid_argument("planar texture needs a non-empty 8-bit BGR image");
+  if (!(mm_per_texel > 0)) throw std::invalid_argument("planar texture scale must be positive");
+  levels_.push_back(image.isContinuous() ? image.clone() : image.clone());
+  while (levels_.back().cols > 2 || levels_.back().rows > 2) levels_.push_back(HalfSize(levels_.back()));
+  min_x_ = top_left_mm.x() - 0.5 * mm_per_texel;
+  max_x_ = top_left_mm.x() + (image.cols - 0.5) * mm_per_texel;
+  max_y_ = top_left_mm.y() + 0.5 * mm_per_texel;
+  min_y_ = top_left_mm.y() - (image.rows - 0.5) * mm_per_texel;
+}
+
+PlanarTexture PlanarTexture::FromPoster(const PosterMap& map, const cv::Mat& art) {
+  if (art.cols != map.png_width_px || art.rows != map.png_height_px)
+    throw std::invalid_argument("poster art is " + std::to_string(art.cols) + "x" + std::to_string(art.rows) + " px but the map says " +
+                                std::to_string(map.png_width_px) + "x" + std::to_string(map.png_height_px));
+  return PlanarTexture(art, map.png_top_left_mm, map.mm_per_px);
+}
+
+void PlanarTexture::SampleLevel(int level, float u0, float v0, float* bgr) const {
+  const cv::Mat& img = levels_[static_cast<size_t>(level)];
+  const float scale = 1.0f / static_cast<float>(1 << level);
+  const float offset = 0.5f * static_cast<float>((1 << level) - 1);
+  float u = (u0 - offset) * scale, v = (v0 - offset) * scale;
+  u = std::min(std::max(u, 0.0f), static_cast<float>(img.cols - 1));
+  v = std::min(std::max(v, 0.0f), static_cast<float>(img.rows - 1));
+  const int iu = std::min(static_cast<int>(u), img.cols - 2 < 0 ? 0 : img.cols - 2);
+  const int iv = std::min(static_cast<int>(v), img.rows - 2 < 0 ? 0 : img.rows - 2);
+  const float fu = u - static_cast<float>(iu), fv = v - static_cast<float>(iv);
+  const int du = img.cols > 1 ? 3 : 0;
+  const size_t step = img.rows > 1 ? img.step[0] : 0;
+  const uchar* p = img.data + static_cast<size_t>(iv) * img.step[0] + static_cast<size_t>(iu) * 3;
+  const float w00 = (1 - fu) * (1 - fv), w10 = fu * (1 - fv), w01 = (1 - fu) * fv, w11 = fu * fv;
+  for (int c = 0; c < 3; ++c)
+    bgr[c] = w00 * p[c] + w10 * p[du + c] + w01 * p[step + static_cast<size_t>(c)] + w11 * p[step + static_cast<size_t>(du + c)];
+}
+
+void PlanarTexture::Sample(float x_mm, float y_mm, float footprint_mm, float* bgr) const {
+  const float u0 = (x_mm - static_cast<float>(top_left_mm_.x())) * inv_mm_per_texel_;
+  const float v0 = (static_cast<float>(top_left_mm_.y()) - y_mm) * inv_mm_per_texel_;
+  const float ratio = footprint_mm * inv_mm_per_texel_;
+  if (ratio <= 1.0f) {
+    SampleLevel(0, u0, v0, bgr);
+    return;
+  }
+  const float lod = std::min(std::log2(ratio), static_cast<float>(levels_.size() - 1));
+  const int l0 = static_cast<int>(lod);
+  const float f = lod - static_cast<float>(l0);
+  SampleLevel(l0, u0, v0, bgr);
+  if (f > 1e-3f && l0 + 1 < static_cast<int>(levels_.size())) {
+    float other[3];
+    SampleLevel(l0 + 1, u0, v0, other);
+    for (int c = 0; c < 3; ++c) bgr[c] += f * (other[c] - bgr[c]);
+  }
+}
+
+}  // namespace st::vision
