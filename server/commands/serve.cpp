@@ -1,43 +1,54 @@
-// smart-trocar serve: the HTTP service. The service issue fills storage, ingest and the API; this entry
-// serves /healthz so that deployment and the README's run command can be checked from day one.
-#include <httplib.h>
-
+// smart-trocar serve: the HTTP/JSON service (DESIGN.md, "HTTP API", "Storage"). Configuration from an
+// optional JSON file, then --db and --listen on top. SIGTERM or SIGINT shut it down cleanly: requests in
+// flight finish (every acknowledged batch is committed), event streams end, the store closes.
 #include <csignal>
 #include <iostream>
 
+#include "server/api/service.h"
 #include "server/cli/args.h"
 #include "server/cli/registry.h"
 
 namespace {
 
-httplib::Server* g_server = nullptr;
-
 int Serve(const std::vector<std::string>& argv) {
-  st::cli::Args args("smart-trocar serve [--listen HOST:PORT] [--db FILE] [--demo]",
-                     "Serves the HTTP/JSON API and the web board.");
-  args.option("listen", "HOST:PORT", "address to listen on", "127.0.0.1:8080")
-      .option("db", "FILE", "SQLite database file", "smart-trocar.db")
+  st::cli::Args args("smart-trocar serve [--config FILE] [--listen HOST:PORT] [--db FILE] [--demo]",
+                     "Serves the HTTP/JSON API, the live event streams, /healthz and /metrics. The first start on a "
+                     "new database writes an admin token to admin.token beside it (mode 0600).");
+  args.option("config", "FILE", "JSON settings: db, listen, max_json_bytes, max_upload_bytes, http_threads, "
+                                "sse_queue, keep_alive_s")
+      .option("listen", "HOST:PORT", "address to listen on (default 127.0.0.1:8080)")
+      .option("db", "FILE", "SQLite database file (default smart-trocar.db)")
       .flag("demo", "run simulated operating rooms through the real pipeline");
   args.parse(argv);
-  const std::string listen = args.get("listen");
-  const auto colon = listen.rfind(':');
-  if (colon == std::string::npos) throw st::cli::UsageError("--listen must be HOST:PORT, got '" + listen + "'");
-  const std::string host = listen.substr(0, colon);
-  int port = 0;
-  try {
-    port = std::stoi(listen.substr(colon + 1));
-  } catch (const std::exception&) {
-    throw st::cli::UsageError("--listen port must be a number, got '" + listen.substr(colon + 1) + "'");
-  }
-  httplib::Server server;
-  server.Get("/healthz", [](const httplib::Request&, httplib::Response& res) {
-    res.set_content("{\"status\": \"ok\"}", "application/json");
-  });
-  g_server = &server;
-  std::signal(SIGTERM, [](int) { if (g_server) g_server->stop(); });
-  std::signal(SIGINT, [](int) { if (g_server) g_server->stop(); });
-  std::cerr << "smart-trocar: listening on http://" << host << ":" << port << "\n";
-  if (!server.listen(host.c_str(), port)) throw std::runtime_error("cannot listen on " + listen);
+
+  st::server::config::ServiceConfig config;
+  if (const auto file = args.get_optional("config")) config = st::server::config::LoadConfigFile(*file);
+  if (const auto db = args.get_optional("db")) config.db_path = *db;
+  if (const auto listen = args.get_optional("listen")) config.listen = *listen;
+  if (const auto why = config.Check(); !why.empty()) throw st::cli::UsageError(why);
+
+  // Signals are taken by sigwait below: block them before any thread starts so none inherits them.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+
+  st::server::api::Service service(config);
+  if (const auto& token = service.bootstrap_token_file())
+    std::cerr << "smart-trocar: new database; the admin token is in " << token->string() << " (mode 0600)\n";
+  if (args.is_set("demo"))
+    std::cerr << "smart-trocar: the demo is not yet available in this build; serving without it\n";
+  service.start();
+  std::cerr << "smart-trocar: listening on " << service.base_url() << " (database " << config.db_path << ")\n";
+
+  int signal_number = 0;
+  sigwait(&stop_signals, &signal_number);
+  std::cerr << "smart-trocar: " << (signal_number == SIGTERM ? "SIGTERM" : "SIGINT")
+            << ", finishing acknowledged work\n";
+  service.shutdown();
+  std::cerr << "smart-trocar: stopped\n";
   return 0;
 }
 

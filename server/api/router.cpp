@@ -1,0 +1,154 @@
+#include "server/api/router.h"
+
+#include <chrono>
+#include <iostream>
+#include <regex>
+
+#include "server/api/json_fields.h"
+#include "server/store/sqlite_db.h"
+
+namespace st::server::api {
+
+namespace {
+
+// "/api/v1/sessions/{id}/start" -> "/api/v1/sessions/([0-9]{1,18})/start"
+std::string ToRegex(const std::string& path) {
+  std::string out;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (path[i] == '{') {
+      i = path.find('}', i);
+      out += "([0-9]{1,18})";
+    } else {
+      out += path[i];
+    }
+  }
+  return out;
+}
+
+void SecurityHeaders(httplib::Response& res) {
+  res.set_header("X-Content-Type-Options", "nosniff");
+  res.set_header("X-Frame-Options", "DENY");
+  res.set_header("Content-Security-Policy", "default-src 'none'; frame-ancestors 'none'");
+  res.set_header("Cache-Control", "no-store");
+}
+
+}  // namespace
+
+void SendError(httplib::Response& res, const ApiError& error) {
+  res.status = error.status();
+  res.set_content(error.body(), "application/json");
+}
+
+const auth::Principal& Call::who() const {
+  if (!who_) throw std::logic_error("Call::who() on a public route");
+  return *who_;
+}
+
+nlohmann::json Call::body() const {
+  if (req.body.size() > max_json_bytes_)
+    throw ApiError(ErrorCode::kTooLarge, "", std::to_string(req.body.size()) + " bytes, limit " +
+                                                 std::to_string(max_json_bytes_));
+  const std::string type = req.get_header_value("Content-Type");
+  if (!type.empty() && type.rfind("application/json", 0) != 0) throw ApiError(ErrorCode::kUnsupportedMedia);
+  return ParseBody(req.body);
+}
+
+std::optional<std::string> Call::query(const std::string& name) const {
+  if (!req.has_param(name.c_str())) return std::nullopt;
+  return req.get_param_value(name.c_str());
+}
+
+std::optional<std::int64_t> Call::query_int(const std::string& name, std::int64_t min, std::int64_t max) const {
+  const auto v = query(name);
+  if (!v) return std::nullopt;
+  std::size_t used = 0;
+  long long x = 0;
+  try {
+    x = std::stoll(*v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != v->size() || x < min || x > max)
+    throw ApiError(ErrorCode::kBadQuery, name,
+                   "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+  return x;
+}
+
+void Call::require_own(std::optional<store::Id> trainee_id) const {
+  if (who().role != auth::Role::kTrainee) return;
+  if (!trainee_id || !who().trainee_id || *trainee_id != *who().trainee_id)
+    throw ApiError(ErrorCode::kForbidden, "", "a trainee sees only its own data");
+}
+
+void Call::reply(int status, const nlohmann::json& body) {
+  res.status = status;
+  res.set_content(body.dump(), "application/json");
+}
+
+Router::Router(std::vector<Route> routes, auth::TokenAuthenticator& auth, store::Store& store, Metrics& metrics,
+               RouterOptions options)
+    : routes_(std::move(routes)), auth_(auth), store_(store), metrics_(metrics), options_(options) {}
+
+void Router::handle(const Route& route, const httplib::Request& req, httplib::Response& res) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SecurityHeaders(res);
+  std::optional<auth::Principal> who;
+  try {
+    if (route.roles) {
+      who = auth_.authenticate(req.get_header_value("Authorization"));
+      if (!who) {
+        metrics_.auth_failures++;
+        res.set_header("WWW-Authenticate", "Bearer");
+        throw ApiError(ErrorCode::kUnauthorized);
+      }
+      if (!route.roles->has(who->role))
+        throw ApiError(ErrorCode::kForbidden, "", std::string("role '") + auth::ToString(who->role) + "' may not " +
+                                                      route.method + " " + route.path);
+    }
+    std::vector<store::Id> ids;
+    for (std::size_t i = 1; i < req.matches.size(); ++i) ids.push_back(std::stoll(req.matches[i].str()));
+    Call call(req, res, who, std::move(ids), options_.max_json_bytes);
+    route.handler(call);
+    if (route.write() && res.status >= 200 && res.status < 300) {
+      store::AuditEntry entry;
+      entry.token_id = who ? std::optional<store::Id>(who->token_id) : std::nullopt;
+      entry.role = who ? auth::ToString(who->role) : "";
+      entry.action = route.method + " " + route.path;
+      entry.target = call.audit_target.empty() ? req.path : call.audit_target;
+      entry.status = res.status;
+      store_.append_audit(entry);
+    }
+  } catch (const ApiError& e) {
+    SendError(res, e);
+  } catch (const std::invalid_argument& e) {
+    // The store refused a write that breaks a rule of the data (duplicate name, unknown reference).
+    SendError(res, ApiError(ErrorCode::kConflict, "", e.what()));
+  } catch (const std::exception& e) {
+    std::cerr << "smart-trocar serve: " << route.method << " " << route.path << " failed: " << e.what() << "\n";
+    SendError(res, ApiError(ErrorCode::kInternal));
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  metrics_.latency(route.method + " " + route.path).observe(seconds);
+  metrics_.count_request(route.method + " " + route.path, res.status);
+}
+
+void Router::mount(httplib::Server& server) {
+  for (const Route& route : routes_) {
+    const std::string pattern = ToRegex(route.path);
+    auto fn = [this, &route](const httplib::Request& req, httplib::Response& res) { handle(route, req, res); };
+    if (route.method == "GET") server.Get(pattern, fn);
+    else if (route.method == "POST") server.Post(pattern, fn);
+    else if (route.method == "DELETE") server.Delete(pattern, fn);
+    else throw std::logic_error("unsupported method " + route.method);
+  }
+  // httplib answers unknown paths (404) and over-limit bodies (413) itself; give them catalogue bodies.
+  server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    SecurityHeaders(res);
+    if (res.status == 413) SendError(res, ApiError(ErrorCode::kTooLarge));
+    else if (res.status == 404) SendError(res, ApiError(ErrorCode::kNotFound, "", "no such route"));
+    else if (res.status == 405) SendError(res, ApiError(ErrorCode::kMethodNotAllowed));
+    else if (res.body.empty()) SendError(res, ApiError(res.status >= 500 ? ErrorCode::kInternal : ErrorCode::kBadJson));
+  });
+}
+
+}  // namespace st::server::api

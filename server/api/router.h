@@ -1,0 +1,89 @@
+// The route table of the HTTP API and the one place that turns a request into a response: bearer-token
+// authentication (401), the route's allowed roles (403), the body limit (413), handler errors from the
+// catalogue (errors.h), latency and status metrics, and the audit entry of every accepted write.
+// Routes are written with OpenAPI path templates ("/api/v1/sessions/{id}"), the same strings as
+// schema/openapi.yaml, so that tests can check the spec covers the table.
+// Thread-safety: a Router is immutable once mounted; handlers run concurrently on the server's threads.
+#pragma once
+// Eigen (through the store's records) must come before httplib.h: httplib pulls in <resolv.h>, whose
+// `_res` macro breaks Eigen's parameter names.
+#include "server/store/store.h"
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "server/api/errors.h"
+#include "server/api/prometheus.h"
+#include "server/auth/roles.h"
+#include "server/auth/tokens.h"
+#include "server/store/store.h"
+
+namespace st::server::api {
+
+class Call {
+ public:
+  Call(const httplib::Request& req, httplib::Response& res, std::optional<auth::Principal> who,
+       std::vector<store::Id> ids, std::size_t max_json_bytes)
+      : req(req), res(res), who_(who), ids_(std::move(ids)), max_json_bytes_(max_json_bytes) {}
+
+  const httplib::Request& req;
+  httplib::Response& res;
+
+  const auth::Principal& who() const;  // authenticated routes only
+  bool authenticated() const { return who_.has_value(); }
+  store::Id id(std::size_t i = 0) const { return ids_.at(i); }
+  // The request body as JSON (kTooLarge, kUnsupportedMedia, kBadJson).
+  nlohmann::json body() const;
+  std::optional<std::string> query(const std::string& name) const;
+  // An integer query parameter within [min, max] (kBadQuery).
+  std::optional<std::int64_t> query_int(const std::string& name, std::int64_t min, std::int64_t max) const;
+  // Trainee tokens see only their own trainee's data: kForbidden otherwise.
+  void require_own(std::optional<store::Id> trainee_id) const;
+
+  void reply(int status, const nlohmann::json& body);
+  std::string audit_target;  // set by write handlers, e.g. "session/12"
+
+ private:
+  std::optional<auth::Principal> who_;
+  std::vector<store::Id> ids_;
+  std::size_t max_json_bytes_;
+};
+
+struct Route {
+  std::string method;  // "GET", "POST", "DELETE"
+  std::string path;    // OpenAPI template; {name} segments are positive integer ids
+  std::optional<auth::Roles> roles;  // nothing: public (no token needed)
+  std::function<void(Call&)> handler;
+  bool write() const { return method != "GET"; }
+};
+
+struct RouterOptions {
+  std::size_t max_json_bytes = 8u << 20;  // largest JSON body; an ingest batch of 20000 samples is ~4 MB
+};
+
+class Router {
+ public:
+  Router(std::vector<Route> routes, auth::TokenAuthenticator& auth, store::Store& store, Metrics& metrics,
+         RouterOptions options);
+  // Registers every route and the catalogue's 404/413 bodies on the server.
+  void mount(httplib::Server& server);
+  const std::vector<Route>& routes() const { return routes_; }
+
+ private:
+  void handle(const Route& route, const httplib::Request& req, httplib::Response& res);
+  std::vector<Route> routes_;
+  auth::TokenAuthenticator& auth_;
+  store::Store& store_;
+  Metrics& metrics_;
+  RouterOptions options_;
+};
+
+// Writes an ApiError as the response.
+void SendError(httplib::Response& res, const ApiError& error);
+
+}  // namespace st::server::api

@@ -1,0 +1,226 @@
+// Sessions: create, start, stop, list; the edge devices' batch ingest; results (metrics, score,
+// trajectory, events, timeline) and the report route.
+#include <cmath>
+
+#include "server/api/json_fields.h"
+#include "server/api/json_views.h"
+#include "server/api/routes.h"
+#include "server/ingest/batch_parser.h"
+
+namespace st::server::api {
+
+namespace {
+
+using auth::Role;
+using auth::Roles;
+
+const Roles kOrganisers{Role::kAdmin, Role::kCoordinator, Role::kInstructor};
+const Roles kViewers{Role::kAdmin, Role::kCoordinator, Role::kInstructor, Role::kTrainee};
+const Roles kIngest{Role::kAdmin, Role::kDevice};
+
+std::optional<store::SessionState> ParseState(const std::string& s) {
+  if (s == "created") return store::SessionState::kCreated;
+  if (s == "running") return store::SessionState::kRunning;
+  if (s == "stopped") return store::SessionState::kStopped;
+  return std::nullopt;
+}
+
+// The session of the path, visible to the caller, or the catalogue's 404/403.
+store::Session Visible(Call& c, store::Store& store) {
+  auto s = store.get_session(c.id());
+  if (!s) throw ApiError(ErrorCode::kNotFound, "id", "session " + std::to_string(c.id()));
+  c.require_own(s->trainee_id);
+  return *s;
+}
+
+store::SessionResult StoredResult(const store::Session& s, store::Store& store) {
+  if (s.state != store::SessionState::kStopped)
+    throw ApiError(ErrorCode::kNotReady, "", "session " + std::to_string(s.id) + " is " + store::ToString(s.state));
+  auto r = store.get_result(s.id);
+  if (!r) throw ApiError(ErrorCode::kNotReady, "", "no stored result for session " + std::to_string(s.id));
+  return *r;
+}
+
+nlohmann::json EventsJson(store::Store& store, store::Id id) {
+  nlohmann::json events = nlohmann::json::array(), alerts = nlohmann::json::array();
+  for (const auto& e : store.list_events(id)) events.push_back(ToJson(e));
+  for (const auto& a : store.list_alerts(id)) alerts.push_back(ToJson(a));
+  return {{"session", id}, {"events", events}, {"alerts", alerts}};
+}
+
+nlohmann::json TimelineJson(const store::Session& s, ServiceContext& ctx) {
+  if (s.state == store::SessionState::kStopped) {
+    const auto r = StoredResult(s, ctx.store);
+    return {{"session", s.id}, {"live", false}, {"timeline", ParseStored(r.timeline_json)}, {"status", nullptr}};
+  }
+  // While running, the timeline is what the live analysis has found so far.
+  auto events = EventsJson(ctx.store, s.id);
+  return {{"session", s.id},
+          {"live", true},
+          {"timeline", {{"events", events["events"]}, {"alerts", events["alerts"]}}},
+          {"status", ctx.pipeline.live_status(s.id)}};
+}
+
+nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+void AddSessionRoutes(std::vector<Route>& routes, ServiceContext& ctx) {
+  store::Store& store = ctx.store;
+  ingest::IngestPipeline& pipeline = ctx.pipeline;
+
+  routes.push_back({"POST", "/api/v1/sessions", kOrganisers, [&store](Call& c) {
+                      const auto body = c.body();
+                      const Fields f(body, "", {"kind", "room", "procedure_type", "task", "trainee"});
+                      store::Session s;
+                      s.kind = f.string("kind", 20);
+                      if (s.kind != "procedure" && s.kind != "training")
+                        throw ApiError(ErrorCode::kBadField, "/kind", "\"procedure\" or \"training\"");
+                      s.room_id = f.integer("room", 1, INT64_MAX);
+                      if (!store.get_room(s.room_id))
+                        throw ApiError(ErrorCode::kUnknownReference, "/room", "room " + std::to_string(s.room_id));
+                      if (s.kind == "procedure") {
+                        s.procedure_type_id = f.integer("procedure_type", 1, INT64_MAX);
+                        if (!store.get_procedure_type(*s.procedure_type_id))
+                          throw ApiError(ErrorCode::kUnknownReference, "/procedure_type");
+                        if (f.has("task")) throw ApiError(ErrorCode::kBadField, "/task", "procedures take procedure_type");
+                      } else {
+                        s.task = f.string("task", 100);
+                        if (f.has("procedure_type"))
+                          throw ApiError(ErrorCode::kBadField, "/procedure_type", "training sessions take task");
+                      }
+                      s.trainee_id = f.optional_integer("trainee", 1, INT64_MAX);
+                      if (s.trainee_id && !store.get_trainee(*s.trainee_id))
+                        throw ApiError(ErrorCode::kUnknownReference, "/trainee");
+                      const auto id = store.create_session(s);
+                      c.audit_target = "session/" + std::to_string(id);
+                      c.reply(201, {{"id", id}});
+                    }});
+  routes.push_back({"GET", "/api/v1/sessions", kViewers, [&store](Call& c) {
+                      store::SessionFilter filter;
+                      filter.room_id = c.query_int("room", 1, INT64_MAX);
+                      filter.trainee_id = c.query_int("trainee", 1, INT64_MAX);
+                      filter.after_id = c.query_int("after", 0, INT64_MAX).value_or(0);
+                      filter.limit = static_cast<int>(c.query_int("limit", 1, 1000).value_or(50));
+                      if (const auto kind = c.query("kind")) {
+                        if (*kind != "procedure" && *kind != "training")
+                          throw ApiError(ErrorCode::kBadQuery, "kind", "procedure or training");
+                        filter.kind = *kind;
+                      }
+                      if (const auto state = c.query("state")) {
+                        filter.state = ParseState(*state);
+                        if (!filter.state) throw ApiError(ErrorCode::kBadQuery, "state", "created, running or stopped");
+                      }
+                      if (c.who().role == Role::kTrainee) {
+                        if (filter.trainee_id && filter.trainee_id != c.who().trainee_id)
+                          throw ApiError(ErrorCode::kForbidden, "trainee", "a trainee sees only its own sessions");
+                        filter.trainee_id = c.who().trainee_id;
+                      }
+                      const auto page = store.list_sessions(filter);
+                      nlohmann::json list = nlohmann::json::array();
+                      for (const auto& s : page) list.push_back(ToJson(s));
+                      const bool more = page.size() == static_cast<std::size_t>(filter.limit);
+                      c.reply(200, {{"sessions", list},
+                                    {"next_after", more ? nlohmann::json(page.back().id) : nlohmann::json(nullptr)}});
+                    }});
+  routes.push_back({"GET", "/api/v1/sessions/{id}", kViewers,
+                    [&store](Call& c) { c.reply(200, ToJson(Visible(c, store))); }});
+  routes.push_back({"POST", "/api/v1/sessions/{id}/start", kOrganisers, [&store, &pipeline](Call& c) {
+                      const auto s = Visible(c, store);
+                      if (!store.transition_session(s.id, store::SessionState::kCreated, store::SessionState::kRunning))
+                        throw ApiError(ErrorCode::kBadState, "", std::string("session is ") + store::ToString(s.state));
+                      const auto now = *store.get_session(s.id);
+                      pipeline.on_started(now);
+                      c.audit_target = "session/" + std::to_string(s.id);
+                      c.reply(200, ToJson(now));
+                    }});
+  routes.push_back({"POST", "/api/v1/sessions/{id}/stop", kOrganisers, [&store, &pipeline](Call& c) {
+                      const auto s = Visible(c, store);
+                      if (!store.transition_session(s.id, store::SessionState::kRunning, store::SessionState::kStopped))
+                        throw ApiError(ErrorCode::kBadState, "", std::string("session is ") + store::ToString(s.state));
+                      const auto now = *store.get_session(s.id);
+                      pipeline.on_stopped(now);
+                      c.audit_target = "session/" + std::to_string(s.id);
+                      c.reply(200, ToJson(now));
+                    }});
+  routes.push_back({"POST", "/api/v1/sessions/{id}/samples", kIngest, [&store, &pipeline, &ctx](Call& c) {
+                      if (ctx.shutting_down()) throw ApiError(ErrorCode::kUnavailable);
+                      const auto body = c.body();
+                      const auto batch = ingest::ParseIngestBatch(body, c.id());
+                      if (!store.get_session(c.id()))
+                        throw ApiError(ErrorCode::kNotFound, "id", "session " + std::to_string(c.id()));
+                      switch (pipeline.ingest(batch)) {
+                        case store::BatchOutcome::kCommitted: break;
+                        case store::BatchOutcome::kDuplicate:
+                          throw ApiError(ErrorCode::kDuplicateBatch, "/seq", std::to_string(batch.seq));
+                        case store::BatchOutcome::kConflict:
+                          throw ApiError(ErrorCode::kSeqConflict, "/seq", std::to_string(batch.seq));
+                        case store::BatchOutcome::kNotRunning:
+                          throw ApiError(ErrorCode::kBadState, "", "the session is not running");
+                      }
+                      c.audit_target = "session/" + std::to_string(c.id()) + "/" + batch.port + "/" +
+                                       std::to_string(batch.seq);
+                      c.reply(200, {{"committed", true},
+                                    {"port", batch.port},
+                                    {"seq", batch.seq},
+                                    {"poses", batch.poses.size()},
+                                    {"samples", batch.samples.size()}});
+                    }});
+  routes.push_back({"GET", "/api/v1/sessions/{id}/metrics", kViewers, [&store](Call& c) {
+                      const auto r = StoredResult(Visible(c, store), store);
+                      c.reply(200, {{"session", c.id()}, {"metrics", ParseStored(r.metrics_json)},
+                                    {"computed_at", r.computed_at}});
+                    }});
+  routes.push_back({"GET", "/api/v1/sessions/{id}/score", kViewers, [&store](Call& c) {
+                      const auto r = StoredResult(Visible(c, store), store);
+                      c.reply(200, {{"session", c.id()},
+                                    {"score", r.score ? nlohmann::json(*r.score) : nlohmann::json(nullptr)},
+                                    {"detail", ParseStored(r.score_json)},
+                                    {"computed_at", r.computed_at}});
+                    }});
+  routes.push_back({"GET", "/api/v1/sessions/{id}/trajectory", kViewers, [&store](Call& c) {
+                      const auto s = Visible(c, store);
+                      const auto port = c.query("port");
+                      const auto max_points = c.query_int("max_points", 2, 100000).value_or(2000);
+                      std::vector<analytics::InstrumentSample> samples;
+                      for (auto& x : store.read_samples(s.id))
+                        if (!port || x.port == *port) samples.push_back(std::move(x));
+                      // Uniform decimation keeps the first and last samples and the time base honest.
+                      const std::size_t n = samples.size();
+                      const std::size_t stride =
+                          n <= static_cast<std::size_t>(max_points) ? 1 : (n + max_points - 1) / max_points;
+                      nlohmann::json points = nlohmann::json::array();
+                      for (std::size_t i = 0; i < n; i += stride) {
+                        const auto& x = samples[i];
+                        points.push_back({{"t_s", x.t_us * 1e-6},
+                                          {"port", x.port},
+                                          {"instrument", x.code},
+                                          {"insertion_mm", Finite(x.insertion_mm)},
+                                          {"tip_mm", x.has_tip() ? nlohmann::json{x.tip_in_room_mm.x(), x.tip_in_room_mm.y(),
+                                                                                   x.tip_in_room_mm.z()}
+                                                                 : nlohmann::json(nullptr)}});
+                      }
+                      c.reply(200, {{"session", s.id}, {"total", n}, {"stride", stride}, {"points", points}});
+                    }});
+  routes.push_back({"GET", "/api/v1/sessions/{id}/events", kViewers,
+                    [&store](Call& c) { c.reply(200, EventsJson(store, Visible(c, store).id)); }});
+  routes.push_back({"GET", "/api/v1/sessions/{id}/timeline", kViewers,
+                    [&store, &ctx](Call& c) { c.reply(200, TimelineJson(Visible(c, store), ctx)); }});
+  routes.push_back({"GET", "/api/v1/sessions/{id}/report", kViewers, [&store, &ctx](Call& c) {
+                      const auto s = Visible(c, store);
+                      const std::string format = c.query("format").value_or("json");
+                      if (format == "html" || format == "pdf" || format == "csv")
+                        throw ApiError(ErrorCode::kNotImplemented, "format", "'" + format + "' comes with the reports");
+                      if (format != "json") throw ApiError(ErrorCode::kBadQuery, "format", "html, pdf, csv or json");
+                      nlohmann::json report = {{"session", ToJson(s)}, {"events", EventsJson(store, s.id)},
+                                               {"timeline", TimelineJson(s, ctx)}, {"metrics", nullptr},
+                                               {"score", nullptr}};
+                      if (const auto r = store.get_result(s.id)) {
+                        report["metrics"] = ParseStored(r->metrics_json);
+                        report["score"] = ParseStored(r->score_json);
+                      }
+                      c.reply(200, report);
+                    }});
+}
+
+}  // namespace st::server::api

@@ -1,0 +1,104 @@
+#include "server/api/service.h"
+
+#include <iostream>
+
+namespace st::server::api {
+
+Service::Service(config::ServiceConfig config, ServiceParts parts)
+    : config_(std::move(config)), hub_(static_cast<std::size_t>(config_.sse_queue)) {
+  if (const auto why = config_.Check(); !why.empty()) throw std::invalid_argument("configuration: " + why);
+  store_ = store::OpenSqliteStore(config_.db_path);
+  analyzer_ = parts.analyzer ? std::move(parts.analyzer) : analysis::MakeDefaultAnalyzer();
+  auth_ = std::make_unique<auth::TokenAuthenticator>(*store_);
+  std::optional<std::filesystem::path> token_file = parts.token_file;
+  const bool memory = config_.db_path == ":memory:";
+  if (!token_file && !memory) token_file = std::filesystem::absolute(config_.db_path).parent_path() / "admin.token";
+  if (token_file) bootstrap_file_ = auth::EnsureBootstrapAdmin(*store_, *token_file);
+  pipeline_ = std::make_unique<ingest::IngestPipeline>(*store_, *analyzer_, hub_, metrics_);
+  const auto upload_dir = memory ? std::filesystem::temp_directory_path() / "smart-trocar-uploads"
+                                 : std::filesystem::absolute(config_.db_path).parent_path() / "uploads";
+  jobs_ = std::make_unique<ingest::JobRunner>(*store_, *pipeline_, parts.frame_processors, upload_dir);
+  context_ = std::unique_ptr<ServiceContext>(new ServiceContext{*store_, *pipeline_, *auth_, hub_, metrics_, jobs_.get(),
+                                                                [this] { return stopping_.load(); }});
+  RouterOptions router_options;
+  router_options.max_json_bytes = config_.max_json_bytes;
+  router_ = std::make_unique<Router>(ApiRoutes(*context_), *auth_, *store_, metrics_, router_options);
+
+  metrics_.gauge("st_event_stream_clients", "Connected Server-Sent-Event clients.",
+                 [this] { return static_cast<double>(hub_.subscribers()); });
+  metrics_.gauge("st_event_stream_dropped", "Event-stream messages dropped for slow clients.",
+                 [this] { return static_cast<double>(hub_.dropped()); });
+  metrics_.gauge("st_camera_queue_depth", "Frames queued in all camera workers.", [this] {
+    std::lock_guard lock(workers_mutex_);
+    double n = 0;
+    for (const auto& w : workers_) n += static_cast<double>(w->stats().queue_depth);
+    return n;
+  });
+  metrics_.gauge("st_camera_frames_dropped", "Frames dropped by camera workers' full queues.", [this] {
+    std::lock_guard lock(workers_mutex_);
+    double n = 0;
+    for (const auto& w : workers_) n += static_cast<double>(w->stats().frames_dropped);
+    return n;
+  });
+}
+
+Service::~Service() { shutdown(); }
+
+std::string Service::base_url() const {
+  return "http://" + config::ParseListen(config_.listen).host + ":" + std::to_string(port_);
+}
+
+void Service::start() {
+  const auto address = config::ParseListen(config_.listen);
+  http_ = std::make_unique<httplib::Server>();
+  const int threads = config_.http_threads;
+  http_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
+  http_->set_payload_max_length(config_.max_upload_bytes);
+  http_->set_keep_alive_timeout(config_.keep_alive_s);
+  http_->set_keep_alive_max_count(100000);
+  router_->mount(*http_);
+  if (address.port == 0) {
+    port_ = http_->bind_to_any_port(address.host.c_str());
+    if (port_ <= 0) throw std::runtime_error("cannot listen on " + address.host + ":0");
+  } else {
+    if (!http_->bind_to_port(address.host.c_str(), address.port))
+      throw std::runtime_error("cannot listen on " + config_.listen);
+    port_ = address.port;
+  }
+  http_thread_ = std::thread([this] { http_->listen_after_bind(); });
+}
+
+void Service::attach_camera(store::Id session_id, const std::string& port, std::unique_ptr<ingest::FrameSource> source,
+                            std::unique_ptr<ingest::FrameProcessor> processor, ingest::CameraWorkerOptions options) {
+  auto* pipeline = pipeline_.get();
+  auto* metrics = &metrics_;
+  auto worker = std::make_unique<ingest::CameraWorker>(
+      session_id, port, std::move(source), std::move(processor),
+      [pipeline, metrics](store::IngestBatch b) {
+        metrics->frames_processed += b.samples.size();
+        pipeline->ingest(b);
+      },
+      options);
+  worker->start();
+  std::lock_guard lock(workers_mutex_);
+  workers_.push_back(std::move(worker));
+}
+
+void Service::shutdown() {
+  if (stopped_) return;
+  stopped_ = true;
+  stopping_ = true;
+  hub_.close();  // event streams end, so that their threads are free to stop
+  if (http_) {
+    http_->stop();  // no new connections; requests in flight run to their (committed) reply
+    if (http_thread_.joinable()) http_thread_.join();
+  }
+  {
+    std::lock_guard lock(workers_mutex_);
+    for (auto& w : workers_) w->stop();  // commits the last partial batch of each camera
+  }
+  if (jobs_) jobs_->wait_all();
+  // The store's destructor drains the writer queue before closing the database.
+}
+
+}  // namespace st::server::api

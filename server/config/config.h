@@ -1,0 +1,39 @@
+// The service's configuration: a JSON file (every key optional, unknown keys refused) and command-line
+// overrides on top (--db, --listen). Defaults match DESIGN.md: 127.0.0.1:8080.
+// Thread-safety: plain values and pure functions.
+#pragma once
+#include <filesystem>
+#include <string>
+
+namespace st::server::config {
+
+struct ServiceConfig {
+  // SQLite database file; the bootstrap admin token goes to admin.token beside it.
+  std::string db_path = "smart-trocar.db";
+  // HOST:PORT to listen on; port 0 picks a free port (tests).
+  std::string listen = "127.0.0.1:8080";
+  // Largest JSON body, bytes. 8 MiB holds an ingest batch of 20000 samples (~4 MB) with room to spare.
+  std::size_t max_json_bytes = 8u << 20;
+  // Largest body of any request (video uploads), bytes.
+  std::size_t max_upload_bytes = 512u << 20;
+  // HTTP worker threads: each keep-alive client and each event stream holds one. 128 serves 50 readers,
+  // 64 rooms' devices and a few dozen board streams.
+  int http_threads = 128;
+  // Messages queued per event-stream client before its oldest are dropped.
+  int sse_queue = 256;
+  // Seconds an idle keep-alive connection is kept.
+  int keep_alive_s = 5;
+  std::string Check() const;
+};
+
+// Reads a JSON config file over the defaults; throws std::runtime_error naming the file and key.
+ServiceConfig LoadConfigFile(const std::filesystem::path& file);
+
+struct ListenAddress {
+  std::string host;
+  int port = 0;
+};
+// "HOST:PORT" -> parts; throws std::invalid_argument for anything else.
+ListenAddress ParseListen(const std::string& listen);
+
+}  // namespace st::server::config
