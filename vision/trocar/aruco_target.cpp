@@ -84,7 +84,7 @@ std::vector<PlanarCorrespondence> ArucoTarget::Detect(const cv::Mat& image) cons
     const auto& m = markers_[it->second];
     // OpenCV returns corners in the marker's own order (top-left first, clockwise as drawn), however
     // the marker appears rotated in the image.
-    for (int k = 0; k < 4; ++k) out.push_back({m.corners_in_room[k], Eigen::Vector2d(corners[i][k].x, corners[i][k].y)});
+    for (int k = 0; k < 4; ++k) out.push_back({m.corners_in_room[k], Eigen::Vector2d(corners[i][k].x, corners[i][k].y), m.id});
   }
   return out;
 }

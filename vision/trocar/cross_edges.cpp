@@ -72,9 +72,20 @@ std::optional<std::array<Eigen::Vector2d, 12>> RefineCrossCorners(const cv::Mat&
       }
       if (best < 2 || best + 2 >= static_cast<int>(profile.size())) continue;  // at the window's end: not found
       if (profile[0] - profile[profile.size() - 1] < o.min_contrast && best_drop < o.min_contrast) continue;
+      // Sub-sample peak of the derivative by a Gaussian through its three samples around the maximum
+      // (the derivative of a blurred step is near Gaussian): a parabola is biased towards the nearest
+      // sample. The peak, unlike a mid-level crossing, does not move with the shallow colour bleed that
+      // chroma subsampling (JPEG, Bayer) spreads over the paper.
       const double dm = profile[best - 2] - profile[best], d0 = best_drop, dp = profile[best] - profile[best + 2];
-      const double denom = dm - 2 * d0 + dp;
-      const double offset = std::abs(denom) > 1e-9 ? 0.5 * (dm - dp) / denom : 0.0;
+      double offset = 0.0;
+      if (dm > 0 && dp > 0) {
+        const double lm = std::log(dm), l0 = std::log(d0), lp = std::log(dp);
+        const double denom = lm - 2 * l0 + lp;
+        if (denom < -1e-9) offset = 0.5 * (lm - lp) / denom;
+      } else {
+        const double denom = dm - 2 * d0 + dp;
+        if (std::abs(denom) > 1e-9) offset = 0.5 * (dm - dp) / denom;
+      }
       const double k_edge = (best - half - 1) + std::clamp(offset, -0.5, 0.5);
       points.push_back(c - (k_edge * kStep) * outward);
     }

@@ -2,11 +2,12 @@
 //
 // A cross prints as a dark 12-sided silhouette on white paper. Each outer edge is located to sub-pixel
 // precision at several stations along it: on the normal through a station, the edge is where the
-// brightness falls fastest from the paper to the outline (parabolic peak of the sampled derivative).
+// brightness falls fastest from the paper to the ink (Gaussian peak of the sampled derivative).
 // A line is fitted to each edge's stations by total least squares, and each corner is the intersection
-// of its two edges. Only the paper-to-outline transition is used: the outline is ~1.5 px wide at ceiling
-// distance, so the inner transition (outline to colour patch) would bias a corner detector that sees both.
-// Edges are 12-20 px long, over which lens distortion bends a line by well under 0.02 px: the fit is done
+// of its two edges. In the min(B, G, R) image the outline and the colour patches are both ink, so the
+// outer boundary is a single step: the ~1.5 px outline does not make a thin line whose two blurred edges
+// would push each other apart, as it does in a grey or max-channel image.
+// Edges are 12-20 px long, over which lens distortion bends a line by well under 0.03 px: the fit is done
 // in distorted pixels.
 // Thread-safety: free function on values.
 #pragma once
@@ -21,7 +22,7 @@ struct CrossEdgeOptions {
   // Search half-length along each edge normal, pixels: how far the approximate corners may be off.
   double search_px = 3.0;
   // Stations per edge; more is steadier, linearly slower.
-  int stations = 5;
+  int stations = 9;
   // Stations keep this fraction of the edge length clear of each corner, where the two edges' blur mixes.
   double corner_clearance = 0.2;
   // Smallest paper-to-outline contrast, grey levels, for a station to count.
@@ -32,7 +33,7 @@ struct CrossEdgeOptions {
 };
 
 // vertices: the 12 approximate corners in order around the silhouette; either orientation.
-// grey: 8-bit single-channel image (brightness with the outline dark; e.g. the max of B, G, R).
+// grey: 8-bit single-channel image with the silhouette dark on bright paper (the min of B, G, R).
 // Returns the refined corners in the same order, or nothing when an edge cannot be found (occluded, off
 // the image, not a cross).
 std::optional<std::array<Eigen::Vector2d, 12>> RefineCrossCorners(const cv::Mat& grey,

@@ -19,6 +19,7 @@ std::string CrossTargetOptions::Check() const {
   if (max_tracked_crosses < 1) return "max_tracked_crosses must be positive";
   if (edges.stations < 2 || edges.min_stations < 2 || edges.min_stations > edges.stations)
     return "edge stations must satisfy 2 <= min_stations <= stations";
+  if (!(edges.corner_clearance >= 0 && edges.corner_clearance < 0.5)) return "edge corner_clearance must be in [0, 0.5)";
   return "";
 }
 
@@ -33,13 +34,15 @@ std::array<int, 4> Necklace(const std::array<int, 4>& arms) {
   return best;
 }
 
-// max(B, G, R) of a BGR region: the outline is the only print dark in every channel.
-void MaxChannel(const cv::Mat& bgr, cv::Mat& out) {
+// min(B, G, R) of a BGR region: every printed part of a cross (outline and colour patches alike) is dark
+// in at least one channel, the paper in none, so the silhouette comes out solid and its outer boundary
+// is a clean paper-to-ink step whatever the colour of the light.
+void MinChannel(const cv::Mat& bgr, cv::Mat& out) {
   out.create(bgr.rows, bgr.cols, CV_8UC1);
   for (int y = 0; y < bgr.rows; ++y) {
     const std::uint8_t* src = bgr.ptr<std::uint8_t>(y);
     std::uint8_t* dst = out.ptr<std::uint8_t>(y);
-    for (int x = 0; x < bgr.cols; ++x, src += 3) dst[x] = std::max(src[0], std::max(src[1], src[2]));
+    for (int x = 0; x < bgr.cols; ++x, src += 3) dst[x] = std::min(src[0], std::min(src[1], src[2]));
   }
 }
 
@@ -84,13 +87,13 @@ CrossTarget::CrossTarget(PosterMap map, CrossTargetOptions options) : map_(std::
 std::vector<DetectedCross> CrossTarget::DetectCrosses(const cv::Mat& image, const PinholeCamera& camera) const {
   std::vector<DetectedCross> found;
   if (image.empty() || image.type() != CV_8UC3) return found;
-  cv::Mat maxc, local, dark;
-  MaxChannel(image, maxc);
+  cv::Mat minc, local, dark;
+  MinChannel(image, minc);
   int window = static_cast<int>(options_.local_window_fraction * image.cols) | 1;
   window = std::max(window, 15);
-  cv::blur(maxc, local, cv::Size(window, window));
+  cv::blur(minc, local, cv::Size(window, window));
   local.convertTo(local, CV_8U, options_.dark_ratio);
-  cv::compare(maxc, local, dark, cv::CMP_LT);
+  cv::compare(minc, local, dark, cv::CMP_LT);
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(dark, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
 
@@ -199,7 +202,7 @@ std::vector<DetectedCross> CrossTarget::DetectCrosses(const cv::Mat& image, cons
       const int m = (j - best_shift + 4) % 4;
       for (int q = 0; q < 3; ++q) approx[3 * m + q] = ordered[3 * j + q];
     }
-    const auto refined = RefineCrossCorners(maxc, approx, options_.edges);
+    const auto refined = RefineCrossCorners(minc, approx, options_.edges);
     if (!refined) continue;
     found.push_back({best_id, *refined, best});
   }
@@ -265,7 +268,7 @@ std::vector<DetectedCross> CrossTarget::TrackCrosses(const cv::Mat& image, const
       next = far;
     }
   }
-  cv::Mat maxc;
+  cv::Mat minc;
   for (const std::size_t i : order) {
     if (static_cast<int>(found.size()) >= options_.max_tracked_crosses) break;
     const Candidate& c = candidates[i];
@@ -280,11 +283,11 @@ std::vector<DetectedCross> CrossTarget::TrackCrosses(const cv::Mat& image, const
     const cv::Rect roi = cv::Rect(static_cast<int>(min_x) - pad, static_cast<int>(min_y) - pad,
                                   static_cast<int>(max_x - min_x) + 2 * pad + 2, static_cast<int>(max_y - min_y) + 2 * pad + 2) &
                          cv::Rect(0, 0, image.cols, image.rows);
-    MaxChannel(image(roi), maxc);
+    MinChannel(image(roi), minc);
     std::array<Eigen::Vector2d, 12> local;
     const Eigen::Vector2d offset(roi.x, roi.y);
     for (int k = 0; k < 12; ++k) local[k] = c.corners[k] - offset;
-    const auto refined = RefineCrossCorners(maxc, local, options_.edges);
+    const auto refined = RefineCrossCorners(minc, local, options_.edges);
     if (!refined) continue;
     DetectedCross d;
     d.cross_id = c.id;
@@ -298,7 +301,7 @@ std::vector<PlanarCorrespondence> CrossTarget::ToCorrespondences(const std::vect
   std::vector<PlanarCorrespondence> out;
   out.reserve(crosses.size() * 12);
   for (const auto& c : crosses)
-    for (int k = 0; k < 12; ++k) out.push_back({silhouettes_[c.cross_id][k], c.corners_px[k]});
+    for (int k = 0; k < 12; ++k) out.push_back({silhouettes_[c.cross_id][k], c.corners_px[k], c.cross_id});
   return out;
 }
 

@@ -1,9 +1,9 @@
 // The poster of coloured crosses as a ceiling target: finds crosses in a trocar-camera image, names
 // them from their arm colours, and returns their twelve silhouette corners as room correspondences.
 //
-// Full detection: the outline is the only part of a cross dark in all three channels, so the image's
-// per-pixel max(B, G, R) against its local mean separates outline from paper and colour patches alike
-// whatever the light's colour. Outer contours of the dark mask that simplify to 12 vertices with the cross's
+// Full detection: every printed part of a cross is dark in at least one channel and the paper in none, so
+// the image's per-pixel min(B, G, R) against its local mean gives the cross's solid silhouette whatever
+// the light's colour. Outer contours of the dark mask that simplify to 12 vertices with the cross's
 // 8-convex / 4-concave pattern, within the span expected from the ceiling distance, are candidates. The
 // arm colours, balanced against the paper just outside the cross, are matched against every code of the
 // map in every rotation; the best code, when clearly better than any other, gives the cross id and which
@@ -29,9 +29,9 @@ struct CrossTargetOptions {
   // Ceiling distance range the camera may be at, mm; gates the size of candidate crosses.
   double min_distance_mm = 700.0;
   double max_distance_mm = 2600.0;
-  // Dark-mask threshold: a pixel is outline when max(B, G, R) is below this fraction of the local mean.
-  // The outline prints at ~10 % of the paper's brightness, colour patches at >= 65 % in their brightest
-  // channel, so 0.55 sits in the middle with room for blur.
+  // Dark-mask threshold: a pixel is ink when min(B, G, R) is below this fraction of the local mean. The
+  // outline and every palette colour print at <= 20 % of the paper in their darkest channel, so 0.55
+  // sits in the middle with room for blur and a warm or cool light.
   double dark_ratio = 0.55;
   // Local-mean window, as a fraction of the image width: a few cross spans, so that vignetting and uneven
   // light cancel but a cross does not darken its own reference.
@@ -42,9 +42,9 @@ struct CrossTargetOptions {
   double min_colour_margin = 0.08;
   // Tracking mode: crosses whose projected span is below this, pixels, are skipped (too small to refine).
   double min_span_px = 16.0;
-  // At most this many crosses enter a frame's solve in tracking mode, spread over the view: beyond ~16
+  // At most this many crosses enter a frame's solve in tracking mode, spread over the view: beyond ~24
   // the pose gains little and the solve costs linearly.
-  int max_tracked_crosses = 16;
+  int max_tracked_crosses = 24;
   CrossEdgeOptions edges;
   std::string Check() const;
 };

@@ -17,6 +17,7 @@
 
 #include <Eigen/Dense>
 #include <opencv2/calib3d.hpp>
+#include <map>
 #include <stdexcept>
 
 namespace st::vision {
@@ -40,30 +41,39 @@ std::string PlanarPoseOptions::Check() const {
 
 namespace {
 
-struct TargetPointResidual {
-  TargetPointResidual(const Eigen::Vector3d& p, const Eigen::Vector2d& obs, const PinholeCamera* cam)
-      : p_in_room(p), observed_px(obs), camera(cam) {}
+// The reprojection residuals of one group of target points (a cross: 12 points, 24 residuals).
+struct TargetGroupResidual {
+  TargetGroupResidual(std::vector<Eigen::Vector3d> p, std::vector<Eigen::Vector2d> obs, const PinholeCamera* cam)
+      : p_in_room(std::move(p)), observed_px(std::move(obs)), camera(cam) {}
 
   template <typename T>
   bool operator()(const T* const angle_axis, const T* const centre_mm, T* residual) const {
-    const T d[3] = {T(p_in_room.x()) - centre_mm[0], T(p_in_room.y()) - centre_mm[1], T(p_in_room.z()) - centre_mm[2]};
-    const T inverse[3] = {-angle_axis[0], -angle_axis[1], -angle_axis[2]};
-    T p_in_camera[3];
-    ceres::AngleAxisRotatePoint(inverse, d, p_in_camera);
-    if (p_in_camera[2] <= T(1e-6)) return false;  // behind the camera: reject the step
-    T px[2];
-    camera->project(p_in_camera, px);
-    residual[0] = px[0] - T(observed_px.x());
-    residual[1] = px[1] - T(observed_px.y());
+    T R[9];  // room_from_camera rotation, column-major: R[3 * col + row]
+    ceres::AngleAxisToRotationMatrix(angle_axis, R);
+    for (std::size_t i = 0; i < p_in_room.size(); ++i) {
+      const T d[3] = {T(p_in_room[i].x()) - centre_mm[0], T(p_in_room[i].y()) - centre_mm[1],
+                      T(p_in_room[i].z()) - centre_mm[2]};
+      // p_in_camera = R^T d: row k of R^T is column k of R.
+      T p_in_camera[3];
+      for (int k = 0; k < 3; ++k) p_in_camera[k] = R[3 * k] * d[0] + R[3 * k + 1] * d[1] + R[3 * k + 2] * d[2];
+      if (p_in_camera[2] <= T(1e-6)) return false;  // behind the camera: reject the step
+      T px[2];
+      camera->project(p_in_camera, px);
+      residual[2 * i] = px[0] - T(observed_px[i].x());
+      residual[2 * i + 1] = px[1] - T(observed_px[i].y());
+    }
     return true;
   }
 
-  static ceres::CostFunction* Create(const Eigen::Vector3d& p, const Eigen::Vector2d& obs, const PinholeCamera* cam) {
-    return new ceres::AutoDiffCostFunction<TargetPointResidual, 2, 3, 3>(new TargetPointResidual(p, obs, cam));
+  static ceres::CostFunction* Create(std::vector<Eigen::Vector3d> p, std::vector<Eigen::Vector2d> obs,
+                                     const PinholeCamera* cam) {
+    const int residuals = 2 * static_cast<int>(p.size());
+    return new ceres::AutoDiffCostFunction<TargetGroupResidual, ceres::DYNAMIC, 3, 3>(
+        new TargetGroupResidual(std::move(p), std::move(obs), cam), residuals);
   }
 
-  Eigen::Vector3d p_in_room;
-  Eigen::Vector2d observed_px;
+  std::vector<Eigen::Vector3d> p_in_room;
+  std::vector<Eigen::Vector2d> observed_px;
   const PinholeCamera* camera;
 };
 
@@ -128,10 +138,23 @@ void Refine(Candidate& c, const std::vector<PlanarCorrespondence>& points, const
             const PlanarPoseOptions& options, const std::optional<MotionPrior>& prior) {
   ceres::Problem::Options problem_options;
   ceres::Problem problem(problem_options);
+  std::map<int, std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    groups[points[i].group >= 0 ? points[i].group : -1 - static_cast<int>(i)].push_back(i);
   std::vector<ceres::ResidualBlockId> data_blocks;
-  for (const auto& p : points)
-    data_blocks.push_back(problem.AddResidualBlock(TargetPointResidual::Create(p.p_in_room, p.observed_px, &camera),
-                                                   new ceres::HuberLoss(options.huber_px), c.angle_axis, c.centre_mm));
+  for (const auto& [id, members] : groups) {
+    std::vector<Eigen::Vector3d> p;
+    std::vector<Eigen::Vector2d> obs;
+    for (const std::size_t i : members) {
+      p.push_back(points[i].p_in_room);
+      obs.push_back(points[i].observed_px);
+    }
+    // The Huber threshold on a group's squared norm grows with its size, so that a group of inliers at
+    // huber_px each sits at the threshold whatever its size.
+    const double a = options.huber_px * std::sqrt(static_cast<double>(members.size()));
+    data_blocks.push_back(problem.AddResidualBlock(TargetGroupResidual::Create(std::move(p), std::move(obs), &camera),
+                                                   new ceres::HuberLoss(a), c.angle_axis, c.centre_mm));
+  }
   if (prior) problem.AddResidualBlock(MotionPriorResidual::Create(*prior), new ceres::CauchyLoss(1.0), c.angle_axis, c.centre_mm);
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_QR;
@@ -191,38 +214,45 @@ TrocarPose EstimatePlanarPose(const std::vector<PlanarCorrespondence>& points, c
   for (const auto& p : points)
     if (std::abs(p.p_in_room.z()) > 1e-9) throw std::invalid_argument("planar pose: target points must lie on z = 0");
 
-  std::vector<cv::Point3d> object;
-  std::vector<cv::Point2d> normalized;
-  for (const auto& p : points) {
-    object.emplace_back(p.p_in_room.x(), p.p_in_room.y(), 0.0);
-    const Eigen::Vector2d n = camera.undistort_to_normalized(p.observed_px);
-    normalized.emplace_back(n.x(), n.y());
-  }
-  std::vector<cv::Mat> rvecs, tvecs;
-  try {
-    cv::solvePnPGeneric(object, normalized, cv::Matx33d::eye(), cv::noArray(), rvecs, tvecs, false, cv::SOLVEPNP_IPPE);
-  } catch (const cv::Exception&) {
-    return result;  // collinear or otherwise degenerate layout
-  }
-  if (rvecs.empty()) return result;
-
   std::vector<Candidate> candidates;
-  for (std::size_t k = 0; k < rvecs.size(); ++k) {
-    // IPPE gives camera_from_room (r, t); the unknowns are room_from_camera's rotation and camera centre.
-    cv::Matx33d Rcr;
-    cv::Rodrigues(rvecs[k], Rcr);
-    const cv::Vec3d t(tvecs[k]);
-    const cv::Matx33d Rrc = Rcr.t();
-    const cv::Vec3d centre = -(Rrc * t);
-    cv::Vec3d w;
-    cv::Rodrigues(Rrc, w);
+  auto add_start = [&](const Eigen::Isometry3d& room_from_camera) {
     Candidate c;
+    const Eigen::AngleAxisd aa(room_from_camera.linear());
     for (int i = 0; i < 3; ++i) {
-      c.angle_axis[i] = w[i];
-      c.centre_mm[i] = centre[i];
+      c.angle_axis[i] = aa.angle() * aa.axis()[i];
+      c.centre_mm[i] = room_from_camera.translation()[i];
     }
     Refine(c, points, camera, options, prior);
     if (c.ok) candidates.push_back(c);
+  };
+  if (prior) add_start(prior->predicted_room_from_camera);
+  if (!prior || static_cast<int>(points.size()) < options.ambiguity_check_below_points) {
+    std::vector<cv::Point3d> object;
+    std::vector<cv::Point2d> normalized;
+    for (const auto& p : points) {
+      object.emplace_back(p.p_in_room.x(), p.p_in_room.y(), 0.0);
+      const Eigen::Vector2d n = camera.undistort_to_normalized(p.observed_px);
+      normalized.emplace_back(n.x(), n.y());
+    }
+    std::vector<cv::Mat> rvecs, tvecs;
+    try {
+      cv::solvePnPGeneric(object, normalized, cv::Matx33d::eye(), cv::noArray(), rvecs, tvecs, false, cv::SOLVEPNP_IPPE);
+    } catch (const cv::Exception&) {
+      rvecs.clear();  // collinear or otherwise degenerate layout
+    }
+    for (std::size_t k = 0; k < rvecs.size(); ++k) {
+      // IPPE gives camera_from_room (r, t); the unknowns are room_from_camera's rotation and camera centre.
+      cv::Matx33d Rcr;
+      cv::Rodrigues(rvecs[k], Rcr);
+      Eigen::Matrix3d camera_from_room;
+      for (int r = 0; r < 3; ++r)
+        for (int col = 0; col < 3; ++col) camera_from_room(r, col) = Rcr(r, col);
+      const cv::Vec3d t(tvecs[k]);
+      Eigen::Isometry3d room_from_camera = Eigen::Isometry3d::Identity();
+      room_from_camera.linear() = camera_from_room.transpose();
+      room_from_camera.translation() = -(camera_from_room.transpose() * Eigen::Vector3d(t[0], t[1], t[2]));
+      add_start(room_from_camera);
+    }
   }
   if (candidates.empty()) return result;
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });

@@ -15,6 +15,10 @@ namespace st::vision {
 struct PlanarCorrespondence {
   Eigen::Vector3d p_in_room;    // on the target, mm; z must be 0
   Eigen::Vector2d observed_px;  // distorted pixel where the camera saw it
+  // Points of one printed feature (a cross, a marker) share a group: the robust loss weighs a group as
+  // a whole, since what goes wrong (a misread code, an occluder) goes wrong for the whole feature. -1 puts
+  // the point in a group of its own.
+  int group = -1;
 };
 
 // Where the previous frames say the camera should be now, and how far it may plausibly have moved.
@@ -36,6 +40,9 @@ struct PlanarPoseOptions {
   // Points whose final residual is above this are not inliers (they still enter the robust fit).
   double inlier_px = 3.0;
   int max_iterations = 25;
+  // With a motion prior the solve starts from the predicted pose; the two flat-target solutions (IPPE)
+  // are tried as well only when there are fewer points than this, where a flip is plausible.
+  int ambiguity_check_below_points = 40;
   std::string Check() const;
 };
 

@@ -1,0 +1,77 @@
+// The cross target on rendered ceilings under the trocar issue's standard conditions: identification,
+// corner accuracy, and the pose accuracy of full detection and of tracking mode.
+#include <catch2/catch.hpp>
+
+#include "analytics/stats/summary.h"
+#include "vision/standard_ceiling.h"
+#include "vision/trocar/cross_target.h"
+#include "vision/trocar/trocar_tracker.h"
+
+using namespace st::vision;
+using st::analytics::Median;
+using st::analytics::Percentile;
+
+TEST_CASE("full detection names every cross it finds correctly and finds nearly all visible ones", "[vision][cross]") {
+  const auto& ceiling = st::testing::Ceiling();
+  const CrossTarget target(ceiling.map);
+  std::mt19937 rng(21);
+  int visible = 0, found = 0, wrong = 0, bad_corners = 0;
+  std::vector<double> corner_err;
+  for (int i = 0; i < 20; ++i) {
+    const TrocarFrame frame = ceiling.renderer->Render(st::testing::StandardFrame(st::testing::RandomStandardPose(rng), rng));
+    for (const auto& c : frame.crosses) visible += c.visible_points == kCrossFeatureCount;
+    const Eigen::Isometry3d camera_from_room = frame.room_from_camera.inverse();
+    for (const auto& d : target.DetectCrosses(frame.image, ceiling.camera)) {
+      ++found;
+      double mean = 0;
+      for (int k = 0; k < 12; ++k) {
+        const Eigen::Vector2d truth = ceiling.camera.project(camera_from_room * target.silhouette(d.cross_id)[k]);
+        const double e = (truth - d.corners_px[k]).norm();
+        mean += e / 12;
+        bad_corners += e > 3.0;
+        corner_err.push_back(e);
+      }
+      if (mean > 10.0) ++wrong;  // a misnamed cross or a misordered arm puts its corners tens of pixels off
+    }
+  }
+  INFO("visible " << visible << ", found " << found << ", wrong " << wrong << ", bad corners " << bad_corners << ", corner error median "
+                  << Median(corner_err) << " px, p95 " << Percentile(corner_err, 95));
+  CHECK(wrong == 0);
+  CHECK(bad_corners <= 0.01 * 12 * found);  // an occluder grazing a cross may spoil a corner, rarely
+  CHECK(found >= 0.9 * visible);
+  CHECK(Median(corner_err) < 0.25);
+}
+
+TEST_CASE("tracking mode meets the trocar issue's accuracy under standard conditions", "[vision][cross]") {
+  const auto& ceiling = st::testing::Ceiling();
+  const CrossTarget target(ceiling.map);
+  std::mt19937 rng(5);
+  std::vector<double> rot_deg, pos_mm;
+  int frames = 0, valid = 0;
+  for (int trajectory = 0; trajectory < 4; ++trajectory) {
+    TrocarTracker tracker(target, ceiling.camera);
+    const Eigen::Isometry3d start = st::testing::RandomStandardPose(rng);
+    for (int f = 0; f < 60; ++f, ++frames) {
+      // A trocar pivoting and drifting at a few degrees per second.
+      const double s = f / 30.0;
+      Eigen::Isometry3d pose = start;
+      pose.linear() = start.linear() * Eigen::AngleAxisd(0.15 * std::sin(1.3 * s), Eigen::Vector3d::UnitX()) *
+                      Eigen::AngleAxisd(0.1 * std::sin(0.9 * s), Eigen::Vector3d::UnitY());
+      pose.translation() += Eigen::Vector3d(30 * std::sin(0.7 * s), 20 * std::cos(1.1 * s), 0);
+      const TrocarFrame frame = ceiling.renderer->Render(st::testing::StandardFrame(pose, rng));
+      const TrackedFrame tracked = tracker.Track(frame.image, static_cast<std::int64_t>(f * 1e6 / 30));
+      if (!tracked.pose.valid()) continue;
+      ++valid;
+      rot_deg.push_back(RotationErrorRad(tracked.pose.room_from_camera, frame.room_from_camera) * 180 / M_PI);
+      pos_mm.push_back(TranslationErrorMm(tracked.pose.room_from_camera, frame.room_from_camera));
+    }
+  }
+  INFO("valid " << valid << "/" << frames << ", rotation median " << Median(rot_deg) << " deg p95 "
+                << Percentile(rot_deg, 95) << ", position median " << Median(pos_mm) << " mm p95 " << Percentile(pos_mm, 95));
+  CHECK(valid >= 0.99 * frames);
+  CHECK(Median(rot_deg) <= 0.02);
+  CHECK(Percentile(rot_deg, 95) <= 0.10);
+  CHECK(Percentile(rot_deg, 100) <= 2.0);  // no flips
+  CHECK(Median(pos_mm) <= 0.5);
+  CHECK(Percentile(pos_mm, 95) <= 2.0);
+}
