@@ -27,25 +27,6 @@ Eigen::Matrix3Xd Velocity(const Eigen::Matrix3Xd& p, double dt) {
   return v;
 }
 
-Eigen::Matrix3Xd Acceleration(const Eigen::Matrix3Xd& p, double dt) {
-  const Eigen::Index n = p.cols();
-  Eigen::Matrix3Xd a(3, n);
-  for (Eigen::Index k = 1; k + 1 < n; ++k) a.col(k) = (p.col(k + 1) - 2 * p.col(k) + p.col(k - 1)) / (dt * dt);
-  a.col(0) = a.col(1);
-  a.col(n - 1) = a.col(n - 2);
-  return a;
-}
-
-// Squared jerk |j|^2 at samples 2 .. n-3 (five-point central third difference); zero elsewhere.
-Eigen::VectorXd SquaredJerk(const Eigen::Matrix3Xd& p, double dt) {
-  const Eigen::Index n = p.cols();
-  Eigen::VectorXd j2 = Eigen::VectorXd::Zero(n);
-  const double scale = 1.0 / (2 * dt * dt * dt);
-  for (Eigen::Index k = 2; k + 2 < n; ++k)
-    j2[k] = ((p.col(k + 2) - 2 * p.col(k + 1) + 2 * p.col(k - 1) - p.col(k - 2)) * scale).squaredNorm();
-  return j2;
-}
-
 double PathLength(const Eigen::Matrix3Xd& p) {
   double sum = 0;
   for (Eigen::Index k = 1; k < p.cols(); ++k) sum += (p.col(k) - p.col(k - 1)).norm();
@@ -143,36 +124,46 @@ InstrumentMetrics ComputeInstrumentMetrics(const Trajectory& tr, const MetricsOp
   bool depth_known = false, axis_known = false, gripper_known = false;
   double ldlj_sum = 0, ldlj_w = 0, sparc_sum = 0, sparc_w = 0, hf = 0, hf_all = 0, radius_sum = 0;
   Eigen::Index moving = 0, total = 0, jerk_count = 0;
-  std::vector<Eigen::Vector2d> xy;
-  xy.reserve(static_cast<std::size_t>(tr.samples()));
 
+  std::vector<const Eigen::Matrix3Xd*> paths;
+  thread_local Eigen::VectorXd s, j2;
+  thread_local Eigen::Matrix3Xd intent;
   for (const TrajectorySegment& seg : tr.segments) {
     const Eigen::Matrix3Xd& p = seg.tip_mm;
     const Eigen::Index n = p.cols();
+    paths.push_back(&p);
     m.present_time_s += static_cast<double>(n - 1) * dt;
-    m.path_length_mm += PathLength(p);
-    intent_path += PathLength(ZeroPhaseLowPass(p, o.intent_cutoff_hz, tr.rate_hz));
-    const Eigen::Matrix3Xd v = Velocity(p, dt);
-    const Eigen::Matrix3Xd a = Acceleration(p, dt);
-    const Eigen::VectorXd j2 = SquaredJerk(p, dt);
-    const Eigen::VectorXd s = v.colwise().norm().transpose();
-    m.peak_speed_mm_s = std::max(m.peak_speed_mm_s, s.maxCoeff());
-    acc_sum += a.colwise().norm().sum();
-    jerk2_sum += j2.sum();
-    jerk_count += std::max<Eigen::Index>(0, n - 4);
-    total += n;
+    ZeroPhaseLowPassInto(p, o.intent_cutoff_hz, tr.rate_hz, intent);
+    intent_path += PathLength(intent);
+    // One pass for the derivatives: central differences (one-sided at the ends), five-point jerk.
+    s.resize(n);
+    j2.setZero(n);
+    const double jerk_scale = 1.0 / (2 * dt * dt * dt);
     for (Eigen::Index k = 0; k < n; ++k) {
-      lo = lo.cwiseMin(p.col(k));
-      hi = hi.cwiseMax(p.col(k));
-      sum_p += p.col(k);
-      xy.emplace_back(p(0, k), p(1, k));
-      if (s[k] >= o.idle_speed_mm_s && s[k] > 0) {
-        const double cross = v.col(k).cross(a.col(k)).norm();
-        const double radius = cross > 0 ? s[k] * s[k] * s[k] / cross : o.curvature_radius_cap_mm;
+      const auto col = p.col(k);
+      if (k > 0) m.path_length_mm += (col - p.col(k - 1)).norm();
+      const Eigen::Index kl = std::max<Eigen::Index>(k - 1, 0), kh = std::min<Eigen::Index>(k + 1, n - 1);
+      const Eigen::Vector3d v = (p.col(kh) - p.col(kl)) / (static_cast<double>(kh - kl) * dt);
+      const Eigen::Index kc = std::clamp<Eigen::Index>(k, 1, n - 2);
+      const Eigen::Vector3d a = (p.col(kc + 1) - 2 * p.col(kc) + p.col(kc - 1)) / (dt * dt);
+      const double speed = v.norm();
+      s[k] = speed;
+      acc_sum += a.norm();
+      if (k >= 2 && k + 2 < n) j2[k] = ((p.col(k + 2) - 2 * p.col(k + 1) + 2 * p.col(k - 1) - p.col(k - 2)) * jerk_scale).squaredNorm();
+      lo = lo.cwiseMin(col);
+      hi = hi.cwiseMax(col);
+      sum_p += col;
+      if (speed >= o.idle_speed_mm_s && speed > 0) {
+        const double cross = v.cross(a).norm();
+        const double radius = cross > 0 ? speed * speed * speed / cross : o.curvature_radius_cap_mm;
         radius_sum += std::min(radius, o.curvature_radius_cap_mm);
         ++moving;
       }
     }
+    m.peak_speed_mm_s = std::max(m.peak_speed_mm_s, s.maxCoeff());
+    jerk2_sum += j2.sum();
+    jerk_count += std::max<Eigen::Index>(0, n - 4);
+    total += n;
     // Depth along the shaft: the measured insertion when known, else the axial part of each step.
     if (seg.insertion_mm.allFinite()) {
       for (Eigen::Index k = 1; k < n; ++k) depth += std::fabs(seg.insertion_mm[k] - seg.insertion_mm[k - 1]);
@@ -183,7 +174,7 @@ InstrumentMetrics ComputeInstrumentMetrics(const Trajectory& tr, const MetricsOp
     }
     if (seg.axis.allFinite()) {
       for (Eigen::Index k = 1; k < n; ++k)
-        angular += std::atan2(seg.axis.col(k - 1).cross(seg.axis.col(k)).norm(), seg.axis.col(k - 1).dot(seg.axis.col(k)));
+        angular += 2 * std::asin(std::min(1.0, 0.5 * (seg.axis.col(k) - seg.axis.col(k - 1)).norm()));  // unit vectors
       axis_known = true;
     }
     if (seg.gripper_rad.allFinite()) {
@@ -246,7 +237,7 @@ InstrumentMetrics ComputeInstrumentMetrics(const Trajectory& tr, const MetricsOp
   const Eigen::Vector3d range = hi - lo;
   m.bbox_area_mm2 = range.x() * range.y();
   m.bbox_volume_mm3 = range.x() * range.y() * range.z();
-  m.hull_area_mm2 = ConvexHullAreaXY(xy);
+  m.hull_area_mm2 = ConvexHullAreaXY(paths);
   m.hf_energy_share = hf_all > 0 ? std::min(1.0, hf / hf_all) : 0.0;
   m.mean_distance_to_centre_mm = dist / static_cast<double>(total);
   m.angular_path_rad = axis_known ? angular : kNaN;

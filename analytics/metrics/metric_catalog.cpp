@@ -10,7 +10,7 @@ const std::vector<MetricInfo>& MetricCatalog() {
        "Plan each movement before making it and travel straight between targets."},
       {"depth_path_mm", "mm", Better::kLower, "depth travel along the shaft",
        "Set the insertion depth once per step instead of pumping the instrument in and out."},
-      {"angular_path_rad", "rad", Better::kLower, "angular travel of the shaft",
+      {"angular_path_rad", "rad", Better::kLower, "angular travel of the instrument axis",
        "Pivot the shaft less: approach targets from a steady angle and let the wrist or jaws do the fine work."},
       {"gripper_path_rad", "rad", Better::kLower, "jaw opening and closing",
        "Open and close the jaws once per grasp; repeated regrasping costs time and tissue."},

@@ -31,34 +31,33 @@ std::vector<Eigen::Vector2d> MonotoneChain(std::vector<Eigen::Vector2d> p) {
 
 }  // namespace
 
-double ConvexHullAreaXY(const std::vector<Eigen::Vector2d>& points) {
-  if (points.size() < 3) return 0.0;
+double ConvexHullAreaXY(const std::vector<const Eigen::Matrix3Xd*>& paths) {
   // Extreme points along x, y, x+y, x-y: every point strictly inside their octagon is inside the hull.
   const std::array<Eigen::Vector2d, 4> dirs = {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1), Eigen::Vector2d(1, 1),
                                                Eigen::Vector2d(1, -1)};
-  std::array<std::size_t, 8> ext{};
+  std::array<Eigen::Vector2d, 8> ext{};
   std::array<double, 8> best{};
   best.fill(-INFINITY);
-  for (std::size_t i = 0; i < points.size(); ++i)
-    for (std::size_t d = 0; d < 4; ++d) {
-      const double v = dirs[d].dot(points[i]);
-      if (v > best[2 * d]) best[2 * d] = v, ext[2 * d] = i;
-      if (-v > best[2 * d + 1]) best[2 * d + 1] = -v, ext[2 * d + 1] = i;
+  std::size_t count = 0;
+  for (const auto* path : paths)
+    for (Eigen::Index i = 0; i < path->cols(); ++i, ++count) {
+      const Eigen::Vector2d p = path->col(i).head<2>();
+      for (std::size_t d = 0; d < 4; ++d) {
+        const double v = dirs[d].dot(p);
+        if (v > best[2 * d]) best[2 * d] = v, ext[2 * d] = p;
+        if (-v > best[2 * d + 1]) best[2 * d + 1] = -v, ext[2 * d + 1] = p;
+      }
     }
-  std::vector<Eigen::Vector2d> corners;
-  for (std::size_t e : ext) corners.push_back(points[e]);
-  const std::vector<Eigen::Vector2d> octagon = MonotoneChain(corners);
-  std::vector<Eigen::Vector2d> kept = corners;
-  if (octagon.size() >= 3) {
-    for (const auto& p : points) {
-      bool inside = true;
-      for (std::size_t i = 0; i < octagon.size() && inside; ++i)
-        inside = Cross(octagon[i], octagon[(i + 1) % octagon.size()], p) > 0;
+  if (count < 3) return 0.0;
+  const std::vector<Eigen::Vector2d> octagon = MonotoneChain(std::vector<Eigen::Vector2d>(ext.begin(), ext.end()));
+  std::vector<Eigen::Vector2d> kept(ext.begin(), ext.end());
+  for (const auto* path : paths)
+    for (Eigen::Index i = 0; i < path->cols(); ++i) {
+      const Eigen::Vector2d p = path->col(i).head<2>();
+      bool inside = octagon.size() >= 3;
+      for (std::size_t k = 0; k < octagon.size() && inside; ++k) inside = Cross(octagon[k], octagon[(k + 1) % octagon.size()], p) > 0;
       if (!inside) kept.push_back(p);
     }
-  } else {
-    kept = points;
-  }
   const std::vector<Eigen::Vector2d> hull = MonotoneChain(kept);
   double area2 = 0;
   for (std::size_t i = 0; i < hull.size(); ++i) {
@@ -67,6 +66,12 @@ double ConvexHullAreaXY(const std::vector<Eigen::Vector2d>& points) {
     area2 += a.x() * b.y() - a.y() * b.x();
   }
   return std::fabs(area2) / 2;
+}
+
+double ConvexHullAreaXY(const std::vector<Eigen::Vector2d>& points) {
+  Eigen::Matrix3Xd m(3, static_cast<Eigen::Index>(points.size()));
+  for (std::size_t i = 0; i < points.size(); ++i) m.col(static_cast<Eigen::Index>(i)) << points[i], 0.0;
+  return ConvexHullAreaXY(std::vector<const Eigen::Matrix3Xd*>{&m});
 }
 
 }  // namespace st::analytics

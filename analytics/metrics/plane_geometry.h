@@ -10,4 +10,7 @@ namespace st::analytics {
 // octagon filter, which discards the interior points of long paths before sorting. 0 for < 3 points.
 double ConvexHullAreaXY(const std::vector<Eigen::Vector2d>& points);
 
+// The same for the (x, y) of the columns of several 3xN paths, without copying the interior points.
+double ConvexHullAreaXY(const std::vector<const Eigen::Matrix3Xd*>& paths);
+
 }  // namespace st::analytics

@@ -1,6 +1,7 @@
 #include "analytics/metrics/session_metrics.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -75,18 +76,29 @@ SessionMetrics ComputeSessionMetrics(const std::vector<InstrumentTrack>& tracks,
                                      const std::optional<EegSignals>& eeg) {
   if (const std::string why = options.Check(); !why.empty()) throw std::invalid_argument("session metrics options: " + why);
   SessionMetrics out;
-  std::vector<Trajectory> trajectories;
+  // The two hands: the tracks of different ports observed longest. Only their trajectories are kept, so
+  // that a long session holds one instrument's resampled data at a time besides them.
+  std::size_t hand[2] = {SIZE_MAX, SIZE_MAX};
+  for (std::size_t i = 0; i < tracks.size(); ++i)
+    if (hand[0] == SIZE_MAX || tracks[i].size() > tracks[hand[0]].size()) hand[0] = i;
+  for (std::size_t i = 0; i < tracks.size() && hand[0] != SIZE_MAX; ++i)
+    if (tracks[i].port != tracks[hand[0]].port && (hand[1] == SIZE_MAX || tracks[i].size() > tracks[hand[1]].size())) hand[1] = i;
+  std::optional<Trajectory> hand_trajectory[2];
   std::int64_t first = std::numeric_limits<std::int64_t>::max(), last = std::numeric_limits<std::int64_t>::min();
-  for (const InstrumentTrack& track : tracks) {
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const InstrumentTrack& track = tracks[i];
     if (track.size() == 0) continue;
-    trajectories.push_back(BuildTrajectory(track, options.trajectory));
-    out.instruments.push_back(ComputeInstrumentMetrics(trajectories.back(), options.metrics));
+    Trajectory trajectory = BuildTrajectory(track, options.trajectory);
+    out.instruments.push_back(ComputeInstrumentMetrics(trajectory, options.metrics));
     first = std::min(first, track.t_us.front());
     last = std::max(last, track.t_us.back());
+    for (int h = 0; h < 2; ++h)
+      if (i == hand[h]) hand_trajectory[h] = std::move(trajectory);
   }
   std::map<std::string, double> values = Summarise(out.instruments, out.instruments.empty() ? 0 : last - first);
-  if (const auto pair = SelectBimanualPair(trajectories)) {
-    out.bimanual = ComputeBimanual(trajectories[pair->first], trajectories[pair->second]);
+  if (hand_trajectory[0] && hand_trajectory[1]) {
+    const bool in_order = hand[0] < hand[1];
+    out.bimanual = ComputeBimanual(*hand_trajectory[in_order ? 0 : 1], *hand_trajectory[in_order ? 1 : 0]);
     if (out.bimanual) {
       values["mean_inter_tip_distance_mm"] = out.bimanual->mean_inter_tip_distance_mm;
       values["speed_correlation"] = out.bimanual->speed_correlation;

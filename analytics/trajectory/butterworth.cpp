@@ -43,31 +43,71 @@ void Pass(const Biquad& f, std::vector<double>& x) {
   }
 }
 
+// Filters n values read through get(i) into put(i, y), with one padded working buffer.
+template <typename Get, typename Put>
+void FilterInto(const Biquad& f, Eigen::Index n, double rate_hz, double cutoff_hz, std::vector<double>& buf, Get get, Put put) {
+  // Pad by six periods of the cut-off: the start-up transient of a ramp decays below 1e-9 of its slope.
+  const Eigen::Index pad = std::min<Eigen::Index>(n - 1, static_cast<Eigen::Index>(std::ceil(6.0 * rate_hz / cutoff_hz)) + 6);
+  buf.resize(static_cast<std::size_t>(n + 2 * pad));
+  const double first = get(0), last = get(n - 1);
+  for (Eigen::Index i = 0; i < pad; ++i) buf[static_cast<std::size_t>(i)] = 2 * first - get(pad - i);
+  for (Eigen::Index i = 0; i < n; ++i) buf[static_cast<std::size_t>(pad + i)] = get(i);
+  for (Eigen::Index i = 0; i < pad; ++i) buf[static_cast<std::size_t>(pad + n + i)] = 2 * last - get(n - 2 - i);
+  Pass(f, buf);
+  std::reverse(buf.begin(), buf.end());
+  Pass(f, buf);
+  std::reverse(buf.begin(), buf.end());
+  for (Eigen::Index i = 0; i < n; ++i) put(i, buf[static_cast<std::size_t>(pad + i)]);
+}
+
 }  // namespace
 
 Eigen::VectorXd ZeroPhaseLowPass(const Eigen::VectorXd& x, double cutoff_hz, double rate_hz) {
   const Biquad f = Design(cutoff_hz, rate_hz);
-  const Eigen::Index n = x.size();
-  if (n < 3) return x;
-  // Pad by six periods of the cut-off: the start-up transient of a ramp decays below 1e-9 of its slope.
-  const Eigen::Index pad = std::min<Eigen::Index>(n - 1, static_cast<Eigen::Index>(std::ceil(6.0 * rate_hz / cutoff_hz)) + 6);
-  std::vector<double> buf(static_cast<std::size_t>(n + 2 * pad));
-  for (Eigen::Index i = 0; i < pad; ++i) buf[static_cast<std::size_t>(i)] = 2 * x[0] - x[pad - i];
-  for (Eigen::Index i = 0; i < n; ++i) buf[static_cast<std::size_t>(pad + i)] = x[i];
-  for (Eigen::Index i = 0; i < pad; ++i) buf[static_cast<std::size_t>(pad + n + i)] = 2 * x[n - 1] - x[n - 2 - i];
-  Pass(f, buf);
-  std::reverse(buf.begin(), buf.end());
-  Pass(f, buf);
-  std::reverse(buf.begin(), buf.end());
-  Eigen::VectorXd y(n);
-  for (Eigen::Index i = 0; i < n; ++i) y[i] = buf[static_cast<std::size_t>(pad + i)];
+  if (x.size() < 3) return x;
+  Eigen::VectorXd y(x.size());
+  std::vector<double> buf;
+  FilterInto(f, x.size(), rate_hz, cutoff_hz, buf, [&](Eigen::Index i) { return x[i]; }, [&](Eigen::Index i, double v) { y[i] = v; });
   return y;
 }
 
 Eigen::Matrix3Xd ZeroPhaseLowPass(const Eigen::Matrix3Xd& x, double cutoff_hz, double rate_hz) {
-  Eigen::Matrix3Xd y(3, x.cols());
-  for (int r = 0; r < 3; ++r) y.row(r) = ZeroPhaseLowPass(Eigen::VectorXd(x.row(r).transpose()), cutoff_hz, rate_hz).transpose();
+  Eigen::Matrix3Xd y;
+  ZeroPhaseLowPassInto(x, cutoff_hz, rate_hz, y);
   return y;
+}
+
+void ZeroPhaseLowPassInto(const Eigen::Matrix3Xd& x, double cutoff_hz, double rate_hz, Eigen::Matrix3Xd& y) {
+  const Biquad f = Design(cutoff_hz, rate_hz);
+  const Eigen::Index n = x.cols();
+  if (n < 3) {
+    y = x;
+    return;
+  }
+  // The three coordinates run through the recursion together: three independent dependency chains keep
+  // the processor busy where one would wait on each multiply-add.
+  const Eigen::Index pad = std::min<Eigen::Index>(n - 1, static_cast<Eigen::Index>(std::ceil(6.0 * rate_hz / cutoff_hz)) + 6);
+  thread_local Eigen::Matrix3Xd buf;  // reused: an hour of samples is megabytes
+  buf.resize(3, n + 2 * pad);
+  for (Eigen::Index i = 0; i < pad; ++i) buf.col(i) = 2 * x.col(0) - x.col(pad - i);
+  buf.middleCols(pad, n) = x;
+  for (Eigen::Index i = 0; i < pad; ++i) buf.col(pad + n + i) = 2 * x.col(n - 1) - x.col(n - 2 - i);
+  const Eigen::Index m = buf.cols();
+  auto pass = [&](Eigen::Index begin, Eigen::Index step) {
+    const Eigen::Array3d x0 = buf.col(begin).array();
+    Eigen::Array3d z2 = (f.b2 - f.a2) * x0;
+    Eigen::Array3d z1 = (f.b1 - f.a1) * x0 + z2;
+    for (Eigen::Index k = 0, i = begin; k < m; ++k, i += step) {
+      const Eigen::Array3d in = buf.col(i).array();
+      const Eigen::Array3d out = f.b0 * in + z1;
+      z1 = f.b1 * in - f.a1 * out + z2;
+      z2 = f.b2 * in - f.a2 * out;
+      buf.col(i) = out.matrix();
+    }
+  };
+  pass(0, 1);
+  pass(m - 1, -1);
+  y = buf.middleCols(pad, n);
 }
 
 }  // namespace st::analytics

@@ -19,5 +19,7 @@ Eigen::VectorXd ZeroPhaseLowPass(const Eigen::VectorXd& x, double cutoff_hz, dou
 
 // The same for each row of a 3xN matrix of positions.
 Eigen::Matrix3Xd ZeroPhaseLowPass(const Eigen::Matrix3Xd& x, double cutoff_hz, double rate_hz);
+// The same into a caller's matrix (resized), so that repeated calls reuse its memory.
+void ZeroPhaseLowPassInto(const Eigen::Matrix3Xd& x, double cutoff_hz, double rate_hz, Eigen::Matrix3Xd& y);
 
 }  // namespace st::analytics

@@ -1,6 +1,8 @@
 #include "analytics/trajectory/track.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -20,41 +22,48 @@ void InstrumentTrack::push(std::int64_t t, const Eigen::Vector3d& tip, double in
   axis.push_back(unit_axis);
 }
 
+void InstrumentTrack::reserve(std::size_t n) {
+  t_us.reserve(n), tip_mm.reserve(n), insertion_mm.reserve(n), gripper_rad.reserve(n), axis.reserve(n);
+}
+
+void InstrumentTrack::shrink_to_fit() {
+  t_us.shrink_to_fit(), tip_mm.shrink_to_fit(), insertion_mm.shrink_to_fit(), gripper_rad.shrink_to_fit(), axis.shrink_to_fit();
+}
+
 bool EstimatePivot(const InstrumentTrack& track, Eigen::Vector3d& pivot_mm) {
-  std::vector<std::size_t> rows;
-  for (std::size_t i = 0; i < track.size(); ++i)
-    if (std::isfinite(track.insertion_mm[i]) && track.insertion_mm[i] > 0) rows.push_back(i);
-  if (rows.size() < 8) return false;
-  Eigen::MatrixXd a(static_cast<Eigen::Index>(rows.size()), 4);
-  Eigen::VectorXd b(static_cast<Eigen::Index>(rows.size()));
+  std::size_t rows = 0;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (std::size_t i : rows) mean += track.tip_mm[i];
-  mean /= static_cast<double>(rows.size());
-  // Centring on the mean tip keeps the system well scaled in room millimetres.
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    const Eigen::Vector3d t = track.tip_mm[rows[r]] - mean;
-    const double d = track.insertion_mm[rows[r]];
-    const auto ri = static_cast<Eigen::Index>(r);
-    a.block<1, 3>(ri, 0) = 2.0 * t.transpose();
-    a(ri, 3) = -1.0;
-    b[ri] = t.squaredNorm() - d * d;
+  for (std::size_t i = 0; i < track.size(); ++i)
+    if (std::isfinite(track.insertion_mm[i]) && track.insertion_mm[i] > 0) mean += track.tip_mm[i], ++rows;
+  if (rows < 8) return false;
+  mean /= static_cast<double>(rows);
+  // Normal equations of the 4-unknown system, centred on the mean tip to keep them well scaled; the
+  // eigen-decomposition of the 4x4 A'A gives both the solution and its conditioning.
+  Eigen::Matrix4d ata = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d atb = Eigen::Vector4d::Zero();
+  for (std::size_t i = 0; i < track.size(); ++i) {
+    const double d = track.insertion_mm[i];
+    if (!(std::isfinite(d) && d > 0)) continue;
+    const Eigen::Vector3d t = track.tip_mm[i] - mean;
+    const Eigen::Vector4d row(2 * t.x(), 2 * t.y(), 2 * t.z(), -1.0);
+    ata.noalias() += row * row.transpose();
+    atb += row * (t.squaredNorm() - d * d);
   }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const Eigen::Vector4d s = svd.singularValues();
-  if (s[2] < 1e-6 * s[0]) return false;  // tips on a line: the pivot is not fixed
-  if (s[3] >= 1e-6 * s[0]) {
-    const Eigen::Vector4d x = svd.solve(b);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(ata);
+  const Eigen::Vector4d lambda = eig.eigenvalues();  // ascending: squared singular values
+  const Eigen::Matrix4d v = eig.eigenvectors();
+  if (!(lambda[3] > 0) || lambda[1] < 1e-12 * lambda[3]) return false;  // tips on a line: the pivot is not fixed
+  Eigen::Vector4d x0 = Eigen::Vector4d::Zero();
+  for (int i = 1; i < 4; ++i) x0 += (v.col(i).dot(atb) / lambda[i]) * v.col(i);
+  if (lambda[0] >= 1e-12 * lambda[3]) {
+    const Eigen::Vector4d x = x0 + (v.col(0).dot(atb) / lambda[0]) * v.col(0);
     pivot_mm = x.head<3>() + mean;
     return pivot_mm.allFinite();
   }
-  // Tips in one plane (a sweep at constant height): the linear system leaves x0 + lambda n free; the
+  // Tips in one plane (a sweep at constant height): the linear system leaves x0 + l n free; the
   // constraint c = |p|^2 gives two mirror solutions either side of the plane. The room frame's z points
   // down into the room (DESIGN.md), and the pivot sits above the tip, so the smaller z wins.
-  const Eigen::MatrixXd& u = svd.matrixU();
-  const Eigen::MatrixXd& v = svd.matrixV();
-  Eigen::Vector4d x0 = Eigen::Vector4d::Zero();
-  for (int i = 0; i < 3; ++i) x0 += (u.col(i).dot(b) / s[i]) * v.col(i);
-  const Eigen::Vector4d nv = v.col(3);
+  const Eigen::Vector4d nv = v.col(0);
   const Eigen::Vector3d p0 = x0.head<3>(), np = nv.head<3>();
   const double qa = np.squaredNorm(), qb = 2 * p0.dot(np) - nv[3], qc = p0.squaredNorm() - x0[3];
   const double disc = qb * qb - 4 * qa * qc;
@@ -68,25 +77,44 @@ bool EstimatePivot(const InstrumentTrack& track, Eigen::Vector3d& pivot_mm) {
 std::vector<InstrumentTrack> TracksFromSamples(const std::vector<InstrumentSample>& samples) {
   std::vector<InstrumentTrack> tracks;
   std::map<std::pair<std::string, std::string>, std::size_t> index;
-  std::map<std::string, std::int64_t> last_t_by_port;
+  // Per port: the last time seen and the track its last sample went to, so that the common case (same
+  // instrument as the previous sample of the port) needs no map lookup by strings.
+  struct PortState {
+    std::int64_t last_t_us;
+    std::size_t track = SIZE_MAX;
+  };
+  std::map<std::string, PortState> ports;
+  // A first look at the ports sizes the tracks, so that an hour of samples is not copied while growing.
+  std::map<std::string, std::size_t> port_counts;
+  for (std::size_t i = 0; i < samples.size() && i < 64; ++i) ++port_counts[samples[i].port];
+  const std::size_t per_port_hint = samples.size() / std::max<std::size_t>(1, port_counts.size()) + 16;
+  PortState* state = nullptr;
+  const std::string* state_port = nullptr;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const InstrumentSample& s = samples[i];
-    auto [last, fresh] = last_t_by_port.emplace(s.port, s.t_us);
-    if (!fresh) {
-      if (s.t_us < last->second)
-        throw std::invalid_argument("sample " + std::to_string(i) + ": time goes backwards for port " + s.port + " (" +
-                                    std::to_string(s.t_us) + " us after " + std::to_string(last->second) + " us)");
-      last->second = s.t_us;
+    if (!state_port || *state_port != s.port) {
+      auto [it, fresh] = ports.emplace(s.port, PortState{s.t_us});
+      state = &it->second;
+      state_port = &it->first;
+      (void)fresh;
     }
+    if (s.t_us < state->last_t_us)
+      throw std::invalid_argument("sample " + std::to_string(i) + ": time goes backwards for port " + s.port + " (" +
+                                  std::to_string(s.t_us) + " us after " + std::to_string(state->last_t_us) + " us)");
+    state->last_t_us = s.t_us;
     if (!s.present() || !s.has_tip()) continue;
-    auto [it, inserted] = index.emplace(std::make_pair(s.port, s.code), tracks.size());
-    if (inserted) {
-      tracks.emplace_back();
-      tracks.back().port = s.port;
-      tracks.back().code = s.code;
-      tracks.back().instrument = s.instrument;
+    if (state->track == SIZE_MAX || tracks[state->track].code != s.code) {
+      auto [it, inserted] = index.emplace(std::make_pair(s.port, s.code), tracks.size());
+      if (inserted) {
+        tracks.emplace_back();
+        tracks.back().port = s.port;
+        tracks.back().code = s.code;
+        tracks.back().instrument = s.instrument;
+        tracks.back().reserve(std::min<std::size_t>(samples.size() - i, per_port_hint));
+      }
+      state->track = it->second;
     }
-    tracks[it->second].push(s.t_us, s.tip_in_room_mm, s.insertion_mm, s.gripper_rad);
+    tracks[state->track].push(s.t_us, s.tip_in_room_mm, s.insertion_mm, s.gripper_rad);
   }
   for (InstrumentTrack& track : tracks) {
     Eigen::Vector3d pivot;

@@ -23,6 +23,8 @@ struct InstrumentTrack {
   std::vector<Eigen::Vector3d> axis;           // unit instrument axis, NaN where unknown
 
   std::size_t size() const { return t_us.size(); }
+  void reserve(std::size_t n);
+  void shrink_to_fit();
   // Appends one observation; throws std::invalid_argument when time goes backwards or the tip is not finite.
   void push(std::int64_t t, const Eigen::Vector3d& tip, double insertion = InstrumentSample::kUnknown,
             double gripper = InstrumentSample::kUnknown,
