@@ -41,12 +41,12 @@ Eigen::VectorXd FeatureVector(const Cohort& cohort, const std::vector<NamedValue
   for (std::size_t j = 0; j < cohort.features.size(); ++j) {
     const auto v = Find(metrics, cohort.features[j]);
     const auto jj = static_cast<Eigen::Index>(j);
-    if (!v || (cohort.log_scaled[j] && !(*v > 0))) {
+    if (!v) {
       x[jj] = cohort.standardizer.mean.size() > jj ? cohort.standardizer.mean[jj] : 0.0;
       if (missing) missing->push_back(cohort.features[j]);
       continue;
     }
-    x[jj] = cohort.log_scaled[j] ? std::log(*v) : *v;
+    x[jj] = cohort.log_scaled[j] ? std::log(std::max(*v, cohort.log_floor[j])) : *v;
   }
   return x;
 }
@@ -66,14 +66,17 @@ Cohort BuildCohort(const std::string& task, const std::vector<LabelledTrial>& tr
   // Features: catalogue metrics every trial has; logs for positive metrics with a unit.
   for (const MetricInfo& info : MetricCatalog()) {
     bool all = true, positive = true;
+    double smallest = INFINITY;
     for (const auto& t : trials) {
       const auto v = Find(t.metrics, info.name);
       if (!v) { all = false; break; }
       positive = positive && *v > 0;
+      smallest = std::min(smallest, *v);
     }
     if (!all) continue;
     c.features.push_back(info.name);
     c.log_scaled.push_back(positive && info.unit != "1");
+    c.log_floor.push_back(c.log_scaled.back() ? smallest / 2 : 0.0);
   }
   if (c.features.empty()) throw std::invalid_argument("cohort " + task + ": no metric is common to every trial");
   Eigen::MatrixXd x(static_cast<Eigen::Index>(trials.size()), static_cast<Eigen::Index>(c.features.size()));

@@ -35,7 +35,9 @@ struct ReferenceDistribution {
 struct Cohort {
   std::string task;
   std::vector<std::string> features;  // classifier inputs, in order
-  std::vector<bool> log_scaled;       // per feature: ln(value) before standardising
+  std::vector<bool> log_scaled;       // per feature: ln(max(value, log_floor)) before standardising
+  std::vector<double> log_floor;      // per feature: half the smallest training value, so that a trial at 0
+                                      // (no idle time) scores as "better than every trainee", not as missing
   Standardizer standardizer;
   Model model;
   std::vector<CandidateScore> selection;  // every candidate's cross-validated score
@@ -81,7 +83,8 @@ struct SkillScore {
 
 SkillScore ScoreTrial(const Cohort& cohort, const std::vector<NamedValue>& metrics);
 
-// The classifier input of a trial: features in cohort order, logs taken; missing ones at the training mean.
+// The classifier input of a trial: features in cohort order, logs taken; missing (absent or non-finite) ones
+// at the training mean.
 Eigen::VectorXd FeatureVector(const Cohort& cohort, const std::vector<NamedValue>& metrics, std::vector<std::string>* missing = nullptr);
 
 }  // namespace st::analytics

@@ -104,6 +104,7 @@ json CohortToJson(const sa::Cohort& c) {
           {"trials", c.trials},
           {"features", c.features},
           {"log_scaled", c.log_scaled},
+          {"log_floor", c.log_floor},
           {"standardizer", {{"mean", Vector(c.standardizer.mean)}, {"sd", Vector(c.standardizer.sd)}}},
           {"model", model},
           {"chosen", c.chosen},
@@ -121,6 +122,11 @@ sa::Cohort CohortFromJson(const json& j, const std::string& source) {
   c.features = r.at(j, "features", "").get<std::vector<std::string>>();
   c.log_scaled = r.at(j, "log_scaled", "").get<std::vector<bool>>();
   if (c.log_scaled.size() != c.features.size()) r.fail("log_scaled", "must have one entry per feature");
+  const Eigen::VectorXd floors = r.vector(r.at(j, "log_floor", ""), "log_floor");
+  c.log_floor.assign(floors.data(), floors.data() + floors.size());
+  if (c.log_floor.size() != c.features.size()) r.fail("log_floor", "must have one entry per feature");
+  for (std::size_t i = 0; i < c.features.size(); ++i)
+    if (c.log_scaled[i] && !(c.log_floor[i] > 0)) r.fail("log_floor", "must be positive for log-scaled features");
   const auto d = static_cast<Eigen::Index>(c.features.size());
   const json& st = r.at(j, "standardizer", "");
   c.standardizer.mean = r.vector(r.at(st, "mean", "standardizer."), "standardizer.mean");

@@ -103,6 +103,16 @@ TEST_CASE("a trial lacking a classifier input is scored with the cohort mean and
   CHECK(s.imputed == std::vector<std::string>{"idle_time_s", "speed_correlation"});
 }
 
+TEST_CASE("a trial at zero on a log-scaled metric counts as below every trainee, not as missing", "[scoring]") {
+  const Cohort cohort = BuildCohort("synthetic", SyntheticTrials(6, 7));
+  auto metrics = SyntheticTrials(1, 8)[2].metrics;  // an expert-like trial
+  for (auto& m : metrics)
+    if (m.name == "idle_time_s") m.value = 0;
+  const auto s = ScoreTrial(cohort, metrics);
+  CHECK(s.imputed.empty());
+  CHECK(s.level == "E");
+}
+
 TEST_CASE("a cohort needs trials of two levels", "[scoring]") {
   auto trials = SyntheticTrials(4, 1);
   for (auto& t : trials) t.level = 0;
