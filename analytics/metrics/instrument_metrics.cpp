@@ -46,7 +46,7 @@ std::vector<std::pair<Eigen::Index, Eigen::Index>> Windows(Eigen::Index n, Eigen
 
 double Sparc(const Eigen::VectorXd& speed, double rate_hz) {
   constexpr double kMaxCutoffHz = 10.0, kAmplitudeThreshold = 0.05;
-  const int nfft = PaddedLength(speed.size(), 1);
+  const int nfft = PaddedLength(speed.size(), 0);
   const std::vector<double> mag = MagnitudeSpectrum(speed, nfft);
   const double df = rate_hz / nfft;
   const double peak = *std::max_element(mag.begin(), mag.end());
@@ -71,9 +71,12 @@ double Sparc(const Eigen::VectorXd& speed, double rate_hz) {
 double TremorEnergy(const Eigen::Matrix3Xd& raw, double rate_hz, double hf_cutoff_hz) {
   const Eigen::Index n = raw.cols();
   const int nfft = PaddedLength(n, 0);
-  Eigen::VectorXd w(n);
-  for (Eigen::Index k = 0; k < n; ++k)
-    w[k] = 0.5 - 0.5 * std::cos(2 * std::numbers::pi * (static_cast<double>(k) + 0.5) / static_cast<double>(n));
+  thread_local Eigen::VectorXd w;  // the taper of the last tile length, reused: tiles repeat one length
+  if (w.size() != n) {
+    w.resize(n);
+    for (Eigen::Index k = 0; k < n; ++k)
+      w[k] = 0.5 - 0.5 * std::cos(2 * std::numbers::pi * (static_cast<double>(k) + 0.5) / static_cast<double>(n));
+  }
   const double w2 = w.squaredNorm();
   double hf = 0;
   for (int r = 0; r < 3; ++r) {
@@ -218,7 +221,17 @@ InstrumentMetrics ComputeInstrumentMetrics(const Trajectory& tr, const MetricsOp
         const double sp = Sparc(ws, tr.rate_hz);
         if (std::isfinite(sp)) sparc_sum += sp * duration, sparc_w += duration;
       }
-      hf += TremorEnergy(seg.raw_tip_mm.middleCols(b, len), tr.rate_hz, o.hf_cutoff_hz);
+    }
+    // Tremor on power-of-two tiles (no padding: the cheapest FFT); a tail shorter than a tile is covered
+    // by a last tile ending at the segment's end, weighted by the share of it that is new.
+    const Eigen::Index tile = std::max<Eigen::Index>(16, PaddedLength(window + 1, 0) / 2);
+    if (n <= tile) {
+      hf += TremorEnergy(seg.raw_tip_mm, tr.rate_hz, o.hf_cutoff_hz);
+    } else {
+      Eigen::Index b = 0;
+      for (; b + tile <= n; b += tile) hf += TremorEnergy(seg.raw_tip_mm.middleCols(b, tile), tr.rate_hz, o.hf_cutoff_hz);
+      if (b < n)
+        hf += TremorEnergy(seg.raw_tip_mm.middleCols(n - tile, tile), tr.rate_hz, o.hf_cutoff_hz) * static_cast<double>(n - b) / static_cast<double>(tile);
     }
     hf_all += (seg.raw_tip_mm.colwise() - seg.raw_tip_mm.rowwise().mean()).squaredNorm();
   }

@@ -17,6 +17,8 @@
 //   jerk_rms_mm_s3           sqrt(mean |j(t)|^2), mm/s^3
 //   sparc                    spectral arc length of s(t) per window (Balasubramanian et al. 2015): arc length of
 //                            |S(f)|/|S(0)| over [0, fc], fc adaptive (<= 10 Hz, amplitude >= 0.05), negated;
+//                            spectrum zero-padded to the next power of two (the paper pads 4 levels more:
+//                            its values are slightly longer arcs; ours keep an hour within budget)
 //                            duration-weighted mean; closer to 0 is smoother, dimensionless
 //   submovements             number of speed peaks above idle_speed_mm_s that rise by at least
 //                            submovement_prominence_mm_s above the troughs on both sides, count
@@ -26,7 +28,8 @@
 //   bbox_area_mm2            (max x - min x)(max y - min y) in the room frame (thesis), mm^2
 //   hull_area_mm2            convex hull area of the (x, y) projection, mm^2
 //   bbox_volume_mm3          product of the x, y, z ranges, mm^3
-//   hf_energy_share          energy of the unsmoothed tip above hf_cutoff_hz (Hann-windowed spectra per window)
+//   hf_energy_share          energy of the unsmoothed tip above hf_cutoff_hz (Hann-windowed spectra on tiles of
+//                            the largest power of two within window_s: 256 samples at 30 Hz)
 //                            over its total energy sum |p - mean p|^2 per segment, three axes; 0..1 (tremor;
 //                            the thesis's || T(f)_HF / N || as a share, so that it does not scale with the path)
 //   mean_distance_to_centre_mm  mean |p - c|, c the centroid of the path (the centre of motion), mm

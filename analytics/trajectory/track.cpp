@@ -74,6 +74,18 @@ bool EstimatePivot(const InstrumentTrack& track, Eigen::Vector3d& pivot_mm) {
   return pivot_mm.allFinite();
 }
 
+namespace {
+
+// Equality of short names without a library call per sample: ports and codes are a few characters.
+bool SameText(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i] != b[i]) return false;
+  return true;
+}
+
+}  // namespace
+
 std::vector<InstrumentTrack> TracksFromSamples(const std::vector<InstrumentSample>& samples) {
   std::vector<InstrumentTrack> tracks;
   std::map<std::pair<std::string, std::string>, std::size_t> index;
@@ -92,18 +104,18 @@ std::vector<InstrumentTrack> TracksFromSamples(const std::vector<InstrumentSampl
   const std::string* state_port = nullptr;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const InstrumentSample& s = samples[i];
-    if (!state_port || *state_port != s.port) {
-      auto [it, fresh] = ports.emplace(s.port, PortState{s.t_us});
+    if (!state_port || !SameText(*state_port, s.port)) {
+      auto it = ports.find(s.port);  // find first: emplace would build a node (and copy the name) every time
+      if (it == ports.end()) it = ports.emplace(s.port, PortState{s.t_us}).first;
       state = &it->second;
       state_port = &it->first;
-      (void)fresh;
     }
     if (s.t_us < state->last_t_us)
       throw std::invalid_argument("sample " + std::to_string(i) + ": time goes backwards for port " + s.port + " (" +
                                   std::to_string(s.t_us) + " us after " + std::to_string(state->last_t_us) + " us)");
     state->last_t_us = s.t_us;
     if (!s.present() || !s.has_tip()) continue;
-    if (state->track == SIZE_MAX || tracks[state->track].code != s.code) {
+    if (state->track == SIZE_MAX || !SameText(tracks[state->track].code, s.code)) {
       auto [it, inserted] = index.emplace(std::make_pair(s.port, s.code), tracks.size());
       if (inserted) {
         tracks.emplace_back();
