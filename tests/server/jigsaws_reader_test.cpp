@@ -53,7 +53,7 @@ TEST_CASE("bad JIGSAWS kinematics name the file and line", "[jigsaws]") {
   CHECK_THROWS_WITH(ReadJigsawsKinematics(text, "k.txt"), Catch::Contains("k.txt:2:") && Catch::Contains("'abc'"));
 }
 
-TEST_CASE("JIGSAWS meta rows give trial, level and GRS; bad rows name the line", "[jigsaws]") {
+TEST_CASE("JIGSAWS meta rows give trial, level and GRS, and bad rows name the line", "[jigsaws]") {
   std::istringstream in("Suturing_B001\t\tN\t13\t\t3\t2\t1\t2\t2\t3\r\nSuturing_D002\t\tE\t18\t\t2\t3\t3\t4\t3\t3\r\n\r\n");
   const auto rows = ReadJigsawsMeta(in, "meta.txt");
   REQUIRE(rows.size() == 2);
