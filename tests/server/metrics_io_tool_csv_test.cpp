@@ -4,8 +4,10 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 
 #include "analytics/metrics/session_metrics.h"
+#include "server/io/eeg_csv.h"
 #include "server/io/trial_loader.h"
 
 namespace st::server {
@@ -64,6 +66,25 @@ TEST_CASE("bad tool CSV input names the line", "[metrics_io]") {
 TEST_CASE("a file not starting with the tool CSV header is read as JIGSAWS and errors name its line", "[metrics_io]") {
   const TempFile jig("0.1 0.2 0.3\n", "jig.txt");
   CHECK_THROWS_WITH(LoadTrialTracks(jig.path), Catch::Contains(":1:") && Catch::Contains("76 columns"));
+}
+
+}  // namespace
+}  // namespace st::server
+
+namespace st::server {
+namespace {
+
+TEST_CASE("EEG CSV reads eSense signals and names the line of bad rows", "[metrics_io]") {
+  std::istringstream good("t_s,attention,meditation\n0,50,40\n1,60,45\n2,55,50\n");
+  const auto eeg = ReadEegCsv(good, "eeg.csv");
+  CHECK(eeg.t_us.size() == 3);
+  CHECK(eeg.meditation[2] == 50);
+  std::istringstream back("t_s,attention,meditation\n0,50,40\n0,60,45\n");
+  CHECK_THROWS_WITH(ReadEegCsv(back, "eeg.csv"), Catch::Contains("eeg.csv:3:") && Catch::Contains("increase"));
+  std::istringstream range("t_s,attention,meditation\n0,50,40\n1,160,45\n");
+  CHECK_THROWS_WITH(ReadEegCsv(range, "eeg.csv"), Catch::Contains("eeg.csv:3:") && Catch::Contains("attention"));
+  std::istringstream nan("t_s,attention,meditation\n0,50,40\n1,nan,45\n");
+  CHECK_THROWS_WITH(ReadEegCsv(nan, "eeg.csv"), Catch::Contains("eeg.csv:3:"));
 }
 
 }  // namespace
