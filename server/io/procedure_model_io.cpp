@@ -114,6 +114,24 @@ void WriteProcedureModel(const analytics::ProcedureModel& model, const std::file
   if (!out) throw std::runtime_error("failed writing " + path.string());
 }
 
+json EventToJson(const analytics::TimelineEvent& e) {
+  return {{"t_s", e.t_us / 1e6}, {"kind", analytics::ToString(e.kind)}, {"port", e.port}, {"instrument", e.instrument},
+          {"type", e.type}, {"previous", e.previous}, {"confidence", e.confidence}};
+}
+
+json AlertToJson(const analytics::Alert& a) {
+  return {{"t_s", a.t_us / 1e6}, {"rule", a.rule}, {"port", a.port}, {"instrument", a.instrument},
+          {"value", a.value}, {"detail", a.detail}};
+}
+
+json PredictionToJson(const analytics::Prediction& p) {
+  return {{"t_s", p.t_us / 1e6}, {"phase", p.phase_name}, {"confidence", p.confidence},
+          {"elapsed_in_phase_s", p.elapsed_in_phase_s}, {"elapsed_s", p.elapsed_total_s},
+          {"remaining_s", p.remaining.median_s}, {"remaining_low_s", p.remaining.low_s},
+          {"remaining_high_s", p.remaining.high_s}, {"predicted_end_t_s", p.predicted_end_us / 1e6},
+          {"end_low_t_s", p.end_low_us / 1e6}, {"end_high_t_s", p.end_high_us / 1e6}};
+}
+
 analytics::ProcedureModel DefaultCholecystectomyModel() {
   const auto text = embedded_file("procedure_cholecystectomy.json");
   if (!text) throw std::logic_error("procedure_cholecystectomy.json is not embedded in this build");

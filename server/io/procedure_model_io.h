@@ -10,6 +10,9 @@
 #include <filesystem>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
+#include "analytics/timeline/procedure_monitor.h"
 #include "analytics/timeline/procedure_model.h"
 
 namespace st::server {
@@ -19,6 +22,15 @@ analytics::ProcedureModel ParseProcedureModel(const std::string& json_text, cons
 analytics::ProcedureModel ReadProcedureModel(const std::filesystem::path& path);
 std::string ProcedureModelToJson(const analytics::ProcedureModel& model);
 void WriteProcedureModel(const analytics::ProcedureModel& model, const std::filesystem::path& path);
+// JSON of the monitor's outputs, with times as t_s (seconds since the session start) as DESIGN.md asks:
+//   event      {"t_s", "kind", "port", "instrument", "type", "previous", "confidence"}
+//   alert      {"t_s", "rule", "port", "instrument", "value", "detail"}
+//   prediction {"t_s", "phase", "confidence", "elapsed_in_phase_s", "elapsed_s", "remaining_s",
+//               "remaining_low_s", "remaining_high_s", "predicted_end_t_s", "end_low_t_s", "end_high_t_s"}
+nlohmann::json EventToJson(const analytics::TimelineEvent& event);
+nlohmann::json AlertToJson(const analytics::Alert& alert);
+nlohmann::json PredictionToJson(const analytics::Prediction& prediction);
+
 // The model compiled into the binary (schema/procedure_cholecystectomy.json).
 analytics::ProcedureModel DefaultCholecystectomyModel();
 
