@@ -1,6 +1,5 @@
 #include "analytics/timeline/anomaly_rules.h"
 
-#include <cstdio>
 #include <stdexcept>
 
 namespace st::analytics {
@@ -12,6 +11,7 @@ std::string AnomalyOptions::Check() const {
   if (exchange_repeats < 2) return "exchange_repeats must be at least 2";
   if (!(exchange_window_s > 0)) return "exchange_window_s must be positive";
   if (!(min_phase_confidence >= 0 && min_phase_confidence <= 1)) return "min_phase_confidence must be in [0, 1]";
+  if (!(min_phase_dwell_s >= 0)) return "min_phase_dwell_s must be >= 0";
   return "";
 }
 
@@ -23,18 +23,10 @@ AnomalyDetector::AnomalyDetector(const ProcedureModel& model, AnomalyOptions opt
 }
 
 void AnomalyDetector::ResetForNewProcedure() {
-  current_phase_ = max_phase_ = -1;
+  current_phase_ = max_phase_ = candidate_phase_ = -1;
   overrun_fired_ = finish_fired_ = started_ = false;
   exchanges_.clear();
 }
-
-namespace {
-std::string Format(const char* fmt, const std::string& a, double x) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, fmt, a.c_str(), x);
-  return buf;
-}
-}  // namespace
 
 std::vector<Alert> AnomalyDetector::OnEvent(const TimelineEvent& e) {
   std::vector<Alert> out;
@@ -45,7 +37,7 @@ std::vector<Alert> AnomalyDetector::OnEvent(const TimelineEvent& e) {
   } else if (e.kind == EventKind::kProcedureEnd) {
     out.push_back({e.t_us, e.port, e.instrument, "procedure_ended", e.t_us / 1e6, "procedure ended: last instrument out"});
     started_ = false;
-  } else if (e.kind == EventKind::kExchange) {
+  } else if (e.kind == EventKind::kExchange && e.type == e.previous_type && options_.exchange_types.count(e.type)) {
     const std::string key = e.type.empty() ? e.instrument : e.type;
     auto& q = exchanges_[key];
     q.push_back(e.t_us);
@@ -53,7 +45,7 @@ std::vector<Alert> AnomalyDetector::OnEvent(const TimelineEvent& e) {
     while (!q.empty() && q.front() < e.t_us - window_us) q.pop_front();
     if (static_cast<int>(q.size()) >= options_.exchange_repeats) {
       out.push_back({e.t_us, e.port, e.instrument, "repeated_exchange", static_cast<double>(q.size()),
-                     Format("%s exchanged %.0f times in the window: check the instrument", key, static_cast<double>(q.size()))});
+                     AlertText("%s exchanged %.0f times in the window: check the instrument", key, static_cast<double>(q.size()))});
       q.clear();  // fire once per burst
     }
   }
@@ -65,9 +57,14 @@ std::vector<Alert> AnomalyDetector::OnPhase(std::int64_t t_us, int phase, double
   if (phase < 0 || phase >= static_cast<int>(model_->phases.size())) return out;
   if (confidence < options_.min_phase_confidence) return out;
   if (phase != current_phase_) {
+    if (phase != candidate_phase_) {
+      candidate_phase_ = phase;
+      candidate_since_us_ = t_us;
+    }
+    if (t_us - candidate_since_us_ < static_cast<std::int64_t>(options_.min_phase_dwell_s * 1e6)) return out;
     if (phase < max_phase_)
       out.push_back({t_us, "", "", "phase_out_of_order", static_cast<double>(max_phase_ - phase),
-                     Format("phase '%s' came after a later phase (%.0f steps back in the expected order)",
+                     AlertText("phase '%s' came after a later phase (%.0f steps back in the expected order)",
                             model_->phases[phase].name, static_cast<double>(max_phase_ - phase))});
     current_phase_ = phase;
     overrun_fired_ = false;
@@ -76,7 +73,7 @@ std::vector<Alert> AnomalyDetector::OnPhase(std::int64_t t_us, int phase, double
   if (!overrun_fired_ && elapsed_s > overrun_limit_s_[phase]) {
     overrun_fired_ = true;
     out.push_back({t_us, "", "", "phase_overrun", elapsed_s,
-                   Format("phase '%s' has run %.0f s, past its usual duration", model_->phases[phase].name, elapsed_s)});
+                   AlertText("phase '%s' has run %.0f s, past its usual duration", model_->phases[phase].name, elapsed_s)});
   }
   return out;
 }
@@ -87,7 +84,7 @@ std::vector<Alert> AnomalyDetector::OnPrediction(std::int64_t t_us, double remai
   if (remaining_s <= options_.finish_lead_s) {
     finish_fired_ = true;
     out.push_back({t_us, "", "", "about_to_finish", remaining_s,
-                   Format("%sprocedure expected to end in %.0f s", "", remaining_s)});
+                   AlertText("%sprocedure expected to end in %.0f s", "", remaining_s)});
   }
   return out;
 }

@@ -9,6 +9,7 @@
 #include <deque>
 #include <map>
 #include <optional>
+#include <set>
 #include <vector>
 
 #include "analytics/timeline/procedure_model.h"
@@ -24,11 +25,18 @@ struct AnomalyOptions {
   double finish_lead_s = 900.0;
   // About-to-finish needs this much procedure behind it (seconds), so a first-minute guess cannot fire it.
   double finish_min_elapsed_s = 300.0;
-  // Repeated exchange: this many exchanges involving one instrument type within the window.
+  // Repeated exchange: an instrument replaced by one of its own type (a clip applier swapped for another
+  // clip applier) this many times within the window. Changing to another instrument type is normal work.
   int exchange_repeats = 3;
+  // Types watched: those that fail in use (a clip applier misfiring, blunt scissors, a bipolar fault).
+  // Hooks and graspers come out to be cleaned and go back in as routine.
+  std::set<std::string> exchange_types = {"clip_applier", "scissors", "bipolar"};
   double exchange_window_s = 300.0;
   // Phase-level rules ignore estimates below this confidence (the online estimator's posterior).
   double min_phase_confidence = 0.6;
+  // A phase counts as entered (for order and overrun) once it has been the estimate this long, seconds:
+  // the online estimate wavers for a step or two at every transition.
+  double min_phase_dwell_s = 60.0;
   std::string Check() const;
 };
 
@@ -50,6 +58,8 @@ class AnomalyDetector {
   AnomalyOptions options_;
   std::vector<double> overrun_limit_s_;
   int current_phase_ = -1;
+  int candidate_phase_ = -1;
+  std::int64_t candidate_since_us_ = 0;
   int max_phase_ = -1;
   bool overrun_fired_ = false;
   bool finish_fired_ = false;

@@ -50,9 +50,9 @@ struct PortUse {
 std::vector<PortUse> Script(int phase) {
   switch (phase) {
     case 0: return {{"P1", {kGrasper}, 0.7, 60}, {"P2", {kGrasper}, 0.4, 30}};
-    case 1: return {{"P1", {kGrasper}, 0.95, 240}, {"P2", {kHook}, 0.85, 150}};
-    case 2: return {{"P1", {kGrasper}, 0.95, 240}, {"P2", {kClipper, kScissors}, 0.85, 40, true}};
-    case 3: return {{"P1", {kGrasper}, 0.95, 240}, {"P2", {kHook}, 0.85, 150}};
+    case 1: return {{"P1", {kGrasper}, 0.95, 400}, {"P2", {kHook}, 0.85, 150}};
+    case 2: return {{"P1", {kGrasper}, 0.95, 400}, {"P2", {kClipper, kScissors}, 0.85, 90, true}};
+    case 3: return {{"P1", {kGrasper}, 0.95, 400}, {"P2", {kHook}, 0.85, 150}};
     case 4: return {{"P1", {kGrasper}, 0.9, 120}, {"P3", {kBag}, 0.9, 200}, {"P2", {kGrasper}, 0.4, 40}};
     case 5: return {{"P1", {kGrasper}, 0.8, 120}, {"P2", {kIrrigator, kBipolar}, 0.8, 45}};
     default: return {{"P3", {kBag}, 0.85, 150}, {"P2", {kGrasper}, 0.6, 60}, {"P1", {kGrasper}, 0.3, 40}};

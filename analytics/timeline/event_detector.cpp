@@ -34,7 +34,7 @@ void EventDetector::Confirm(const std::string& name, Port& p, std::vector<Timeli
   const std::int64_t t = p.cand_start_us;
   const double conf = p.cand_count > 0 ? p.cand_conf_sum / p.cand_count : 0.0;
   if (!p.code.empty()) {
-    out->push_back({EventKind::kRemoval, t, name, p.instrument, p.type, "", conf});
+    out->push_back({EventKind::kRemoval, t, name, p.instrument, p.type, "", "", conf});
     p.removed_us = t;
     p.removed_instrument = p.instrument;
     p.removed_type = p.type;
@@ -47,12 +47,11 @@ void EventDetector::Confirm(const std::string& name, Port& p, std::vector<Timeli
   if (!p.code.empty()) {
     if (!in_procedure_) {
       in_procedure_ = true;
-      out->push_back({EventKind::kProcedureStart, t, name, p.instrument, p.type, "", conf});
+      out->push_back({EventKind::kProcedureStart, t, name, p.instrument, p.type, "", "", conf});
     }
-    out->push_back({EventKind::kInsertion, t, name, p.instrument, p.type, "", conf});
+    out->push_back({EventKind::kInsertion, t, name, p.instrument, p.type, "", "", conf});
     if (p.ever_used && t - p.removed_us <= Us(options_.exchange_window_s))
-      out->push_back({EventKind::kExchange, t, name, p.instrument, p.type.empty() ? p.removed_type : p.type,
-                      p.removed_instrument, conf});
+      out->push_back({EventKind::kExchange, t, name, p.instrument, p.type, p.removed_instrument, p.removed_type, conf});
     p.ever_used = true;
   }
   p.has_candidate = false;
@@ -69,12 +68,12 @@ void EventDetector::CheckIdle(std::int64_t t_us, std::vector<TimelineEvent>* out
     if (p.ever_used && !p.idle_reported && t_us - p.removed_us >= Us(options_.idle_after_s)) {
       p.idle_reported = true;
       out->push_back({EventKind::kPortIdle, p.removed_us + Us(options_.idle_after_s), name, "", "",
-                      p.removed_instrument, 1.0});
+                      p.removed_instrument, p.removed_type, 1.0});
     }
   }
   if (all_empty && t_us - last_removal_us_ >= Us(options_.end_after_s)) {
     in_procedure_ = false;
-    out->push_back({EventKind::kProcedureEnd, last_removal_us_, "", "", "", "", 1.0});
+    out->push_back({EventKind::kProcedureEnd, last_removal_us_, "", "", "", "", "", 1.0});
     for (auto& [name, p] : ports_) p.ever_used = false;
   }
 }
@@ -141,12 +140,12 @@ std::vector<TimelineEvent> EventDetector::Finish(std::int64_t t_us) {
   for (auto& [name, p] : ports_)
     if (!p.code.empty()) {
       any = true;
-      out.push_back({EventKind::kRemoval, t_us, name, p.instrument, p.type, "", 1.0});
+      out.push_back({EventKind::kRemoval, t_us, name, p.instrument, p.type, "", "", 1.0});
       p.code.clear();
       p.has_candidate = false;
     }
   in_procedure_ = false;
-  out.push_back({EventKind::kProcedureEnd, any ? t_us : last_removal_us_, "", "", "", "", 1.0});
+  out.push_back({EventKind::kProcedureEnd, any ? t_us : last_removal_us_, "", "", "", "", "", 1.0});
   for (auto& [name, p] : ports_) p.ever_used = false;
   return out;
 }

@@ -65,10 +65,12 @@ PhaseEstimator::PhaseEstimator(const ProcedureModel& model, PhaseEstimatorOption
 void PhaseEstimator::Reset() {
   alpha_.clear();
   for (const auto& h : hazard_) alpha_.emplace_back(h.size(), 0.0);
+  live_.assign(hazard_.size(), 0);
   steps_ = 0;
 }
 
 double PhaseEstimator::Emission(int k, const std::vector<std::string>& types) const {
+  if (types.empty() && !options_.empty_step_informative) return 1.0;
   const auto& sig = model_->phases[k].signature;
   const double lo = options_.probability_floor, hi = 1 - lo;
   double e = 1.0;
@@ -88,44 +90,62 @@ void PhaseEstimator::Step(const std::vector<std::string>& types_in_use) {
     if (!t.empty() && std::find(types.begin(), types.end(), t) == types.end()) types.push_back(t);
   const int n = static_cast<int>(alpha_.size());
   if (steps_ == 0) {
-    for (int k = 0; k < n; ++k) alpha_[k][0] = initial_[k];
+    for (int k = 0; k < n; ++k) {
+      alpha_[k][0] = initial_[k];
+      live_[k] = 1;
+    }
   } else {
     std::vector<double> exit(n, 0.0);
     for (int k = 0; k < n; ++k) {
       auto& a = alpha_[k];
       const auto& h = hazard_[k];
-      const int last = static_cast<int>(a.size()) - 1;
-      double out = a[last] * h[last];
-      double stay_last = a[last] * (1 - h[last]);
-      for (int d = last - 1; d >= 0; --d) {
-        out += a[d] * h[d];
-        a[d + 1] = a[d] * (1 - h[d]);
+      const std::size_t last = a.size() - 1, top = live_[k];
+      if (top == 0) continue;
+      double out = 0, stay_last = 0;
+      std::size_t d = top - 1;
+      if (d == last) {
+        out += a[last] * h[last];
+        stay_last = a[last] * (1 - h[last]);
+        --d;
+      }
+      for (std::size_t i = d + 1; i-- > 0;) {
+        out += a[i] * h[i];
+        a[i + 1] = a[i] * (1 - h[i]);
       }
       a[last] += stay_last;
       a[0] = 0.0;
       exit[k] = out;
+      live_[k] = std::min(top + 1, a.size());
     }
     for (int j = 0; j < n; ++j) {
       double in = 0;
       for (int k = 0; k < n; ++k) in += exit[k] * transition_[k][j];
       alpha_[j][0] = in;
+      live_[j] = std::max<std::size_t>(live_[j], 1);
     }
   }
   double total = 0;
   for (int k = 0; k < n; ++k) {
     const double e = Emission(k, types);
-    for (double& a : alpha_[k]) {
-      a *= e;
-      total += a;
+    for (std::size_t d = 0; d < live_[k]; ++d) {
+      alpha_[k][d] *= e;
+      total += alpha_[k][d];
     }
   }
   if (!(total > 0) || !std::isfinite(total)) {
     // Every state ruled out (cannot happen with floored probabilities, kept as a guard): restart.
-    for (int k = 0; k < n; ++k) std::fill(alpha_[k].begin(), alpha_[k].end(), 0.0), alpha_[k][0] = 1.0 / n;
+    for (int k = 0; k < n; ++k) {
+      std::fill(alpha_[k].begin(), alpha_[k].end(), 0.0);
+      alpha_[k][0] = 1.0 / n;
+      live_[k] = 1;
+    }
     total = 1.0;
   }
-  for (auto& row : alpha_)
-    for (double& a : row) a /= total;
+  for (int k = 0; k < n; ++k) {
+    auto& a = alpha_[k];
+    for (std::size_t d = 0; d < live_[k]; ++d) a[d] /= total;
+    while (live_[k] > 0 && a[live_[k] - 1] < 1e-14) a[--live_[k]] = 0.0;
+  }
   ++steps_;
 }
 
@@ -137,7 +157,7 @@ PhaseEstimate PhaseEstimator::Estimate() const {
   out.elapsed_s.assign(n, 0.0);
   for (int k = 0; k < n; ++k) {
     double p = 0, m = 0;
-    for (std::size_t d = 0; d < alpha_[k].size(); ++d) {
+    for (std::size_t d = 0; d < live_[k]; ++d) {
       p += alpha_[k][d];
       m += alpha_[k][d] * (static_cast<double>(d) + 1.0) * options_.step_s;
     }

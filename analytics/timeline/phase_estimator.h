@@ -31,6 +31,10 @@ struct PhaseEstimatorOptions {
   // Exponent on each step's emission likelihood. Successive steps are not independent (a pause in hook
   // use spans several), so full-weight evidence would make a 30 s pause look like a phase change.
   double emission_weight = 0.5;
+  // A step with no instrument in any port is a pause, possible in every phase; false makes it carry no
+  // evidence (only time passes), so the wait after the last instrument is out cannot pull the estimate
+  // back to the phase with the sparsest signature.
+  bool empty_step_informative = false;
   // Probability of leaving a phase for an earlier one rather than a later one.
   double backward_probability = 0.0001;
   std::string Check() const;
@@ -64,6 +68,9 @@ class PhaseEstimator {
   std::vector<std::vector<double>> transition_;  // [k][j]
   std::vector<double> initial_;
   std::vector<std::vector<double>> alpha_;       // [k][d]
+  // alpha_[k][d] is zero for d >= live_[k]: time in phase cannot exceed time since the start, and
+  // mass below 1e-14 is dropped, so a step costs what the live states cost, not the whole table.
+  std::vector<std::size_t> live_;
   int steps_ = 0;
 };
 

@@ -3,7 +3,6 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 namespace st::analytics {
@@ -42,14 +41,6 @@ SafetyMonitor::SafetyMonitor(SafetyRules rules) : rules_(std::move(rules)) {
   if (const auto e = rules_.Check(); !e.empty()) throw std::invalid_argument(e);
 }
 
-namespace {
-std::string Sentence(const char* fmt, const std::string& a, double x) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, fmt, a.c_str(), x);
-  return buf;
-}
-}  // namespace
-
 std::vector<Alert> SafetyMonitor::Push(const InstrumentSample& s) {
   std::vector<Alert> out;
   Port& p = ports_[s.port];
@@ -68,7 +59,7 @@ std::vector<Alert> SafetyMonitor::Push(const InstrumentSample& s) {
     if (depth > 0 && !p.inside.count(z.name)) {
       p.inside.insert(z.name);
       out.push_back({s.t_us, s.port, who, "no_fly_zone", depth,
-                     Sentence("tip entered no-fly zone '%s', %.1f mm inside", z.name, depth)});
+                     AlertText("tip entered no-fly zone '%s', %.1f mm inside", z.name, depth)});
     } else if (depth <= 0) {
       p.inside.erase(z.name);
     }
@@ -83,7 +74,7 @@ std::vector<Alert> SafetyMonitor::Push(const InstrumentSample& s) {
       p.idle_fired = true;
       const double still_s = (s.t_us - p.anchor_us) / 1e6;
       out.push_back({s.t_us, s.port, who, "idle_instrument", still_s,
-                     Sentence("%s has not moved for %.0f s", s.type, still_s)});
+                     AlertText("%s has not moved for %.0f s", s.type, still_s)});
     }
   }
   const auto window_us = static_cast<std::int64_t>(rules_.speed_window_s * 1e6);
@@ -94,7 +85,7 @@ std::vector<Alert> SafetyMonitor::Push(const InstrumentSample& s) {
     const double speed = (tip - p0).norm() / ((s.t_us - t0) / 1e6);
     if (speed > rules_.max_tip_speed_mm_s && !p.fast) {
       p.fast = true;
-      out.push_back({s.t_us, s.port, who, "tip_speed", speed, Sentence("%s tip moving at %.0f mm/s", who, speed)});
+      out.push_back({s.t_us, s.port, who, "tip_speed", speed, AlertText("%s tip moving at %.0f mm/s", who, speed)});
     } else if (speed <= rules_.max_tip_speed_mm_s * 0.8) {
       p.fast = false;  // re-arm with some hysteresis
     }

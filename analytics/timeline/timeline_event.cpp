@@ -1,5 +1,7 @@
 #include "analytics/timeline/timeline_event.h"
 
+#include <cstdio>
+
 namespace st::analytics {
 
 const char* ToString(EventKind kind) {
@@ -12,6 +14,12 @@ const char* ToString(EventKind kind) {
     case EventKind::kProcedureEnd: return "procedure_end";
   }
   return "unknown";
+}
+
+std::string AlertText(const char* fmt, const std::string& a, double x) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, a.c_str(), x);
+  return buf;
 }
 
 }  // namespace st::analytics

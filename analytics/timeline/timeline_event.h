@@ -17,6 +17,7 @@ struct TimelineEvent {
   std::string instrument;   // catalog name (or the code when the catalog does not know it)
   std::string type;         // catalog type; "" when unknown
   std::string previous;     // exchange: the instrument that came out
+  std::string previous_type;  // exchange: its type
   double confidence = 0.0;  // 0..1: mean sample confidence of the run that confirmed it
 };
 
@@ -29,5 +30,8 @@ struct Alert {
   double value = 0.0;      // the measured figure that broke the rule (seconds, mm/s, mm inside, count)
   std::string detail;      // one human sentence
 };
+
+// printf-style one-sentence detail for an alert: fmt takes one %s (a) then one double (x).
+std::string AlertText(const char* fmt, const std::string& a, double x);
 
 }  // namespace st::analytics
