@@ -56,6 +56,7 @@ std::vector<Alert> AnomalyDetector::OnPhase(std::int64_t t_us, int phase, double
   std::vector<Alert> out;
   if (phase < 0 || phase >= static_cast<int>(model_->phases.size())) return out;
   if (confidence < options_.min_phase_confidence) return out;
+  if (phase == current_phase_) candidate_phase_ = -1;
   if (phase != current_phase_) {
     if (phase != candidate_phase_) {
       candidate_phase_ = phase;

@@ -48,10 +48,14 @@ PhaseEstimator::PhaseEstimator(const ProcedureModel& model, PhaseEstimatorOption
     const double back = k > 0 ? options_.backward_probability : 0.0;
     if (forward > 0) {
       for (int j = k + 1; j < n; ++j) transition_[k][j] *= (1 - back) / forward;
+      for (int j = 0; j < k; ++j) transition_[k][j] += back / k;
     } else {
-      transition_[k][k] = 1 - back;  // the last phase renews itself
+      // The last phase has nowhere to go but back: it is left only by the (rare) backward move, so
+      // its time-in-phase keeps counting instead of renewing.
+      std::fill(hazard_[k].begin(), hazard_[k].end(), std::max(back, 1e-9));
+      for (int j = 0; j < k; ++j) transition_[k][j] = 1.0 / k;
+      if (k == 0) transition_[k][k] = 1.0;
     }
-    for (int j = 0; j < k; ++j) transition_[k][j] += back / k;
   }
   initial_.assign(n, 0.0);
   double carry = 1.0;

@@ -27,6 +27,8 @@ struct ReplayResult {
 };
 
 struct ReplayOptions {
+  // Replayed phases are the annotation itself, not a wavering estimate: no dwell before they count.
+  ReplayOptions() { anomalies.min_phase_dwell_s = 0.0; }
   double step_s = 1.0;  // replay step, seconds
   AnomalyOptions anomalies;
   RemainingTimeOptions remaining;

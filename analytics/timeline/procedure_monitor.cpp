@@ -86,6 +86,9 @@ void ProcedureMonitor::Handle(std::vector<TimelineEvent> events, std::int64_t no
 void ProcedureMonitor::StepTo(std::int64_t t_us, MonitorUpdate* u) {
   while (detector_.in_procedure() && next_step_us_ <= t_us) {
     const std::int64_t t = next_step_us_;
+    // A step with no instrument anywhere may be a pause or the wait after the last one came out: it
+    // moves time on in the filter but does not judge the phase (no overrun while the room may be done).
+    const bool idle_step = step_types_.empty();
     estimator_.Step(step_types_);
     step_types_ = detector_.TypesInUse();
     next_step_us_ += step_us_;
@@ -96,7 +99,8 @@ void ProcedureMonitor::StepTo(std::int64_t t_us, MonitorUpdate* u) {
       visited_.push_back(est.phase);
       phase_entered_us_ = t - static_cast<std::int64_t>(est.elapsed_in_phase_s * 1e6);
     }
-    for (auto& a : anomalies_.OnPhase(t, est.phase, est.elapsed_in_phase_s, est.confidence)) u->alerts.push_back(std::move(a));
+    if (!idle_step)
+      for (auto& a : anomalies_.OnPhase(t, est.phase, est.elapsed_in_phase_s, est.confidence)) u->alerts.push_back(std::move(a));
     if (t >= next_prediction_us_) {
       Predict(t, u);
       while (next_prediction_us_ <= t) next_prediction_us_ += static_cast<std::int64_t>(options_.prediction_interval_s * 1e6);

@@ -4,13 +4,11 @@
 // replayed second by second with its phase changes as the observed events, and the absolute errors of the
 // predicted remaining time are pooled over every replayed second; the baseline is the training mean total
 // duration minus elapsed, floored at zero.
-#include <cmath>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "analytics/stats/summary.h"
-#include "analytics/timeline/phase_replay.h"
+#include "analytics/timeline/phase_evaluation.h"
 #include "server/cli/args.h"
 #include "server/cli/registry.h"
 #include "server/io/phase_table.h"
@@ -33,66 +31,28 @@ int EvalPhases(const std::vector<std::string>& argv) {
   std::map<std::string, double> lengths;
   if (const auto f = args.get_optional("lengths")) lengths = st::server::ReadVideoLengths(*f);
   const auto procs = st::server::LoadPhaseData(args.get("data"), args.has("lengths") ? &lengths : nullptr);
-  if (procs.size() < 2) throw std::invalid_argument("leave-one-out needs at least two procedures, found " +
-                                                    std::to_string(procs.size()));
   an::ReplayOptions options;
   options.anomalies.overrun_percentile = args.get_double("overrun-percentile");
   options.anomalies.finish_lead_s = args.get_double("finish-lead");
-
-  double err = 0, base = 0;
-  std::size_t seconds = 0, annotations = 0;
-  std::map<std::string, std::vector<double>> start_err, start_base;
-  std::vector<std::string> phase_order;
-  std::map<std::string, int> alerts;
-  json per_procedure = json::array();
-  for (std::size_t i = 0; i < procs.size(); ++i) {
-    std::vector<an::AnnotatedProcedure> train;
-    for (std::size_t j = 0; j < procs.size(); ++j)
-      if (j != i) train.push_back(procs[j]);
-    const an::ProcedureModel model = an::LearnProcedureModel(train, "left_out_" + procs[i].id);
-    if (i == 0)
-      for (const auto& p : model.phases) phase_order.push_back(p.name);
-    double perr = 0, pbase = 0;
-    std::size_t pn = 0;
-    for (const auto& ann : procs[i].annotations) {
-      const an::ReplayResult r = an::ReplayAnnotation(model, ann, options);
-      for (std::size_t k = 0; k < r.abs_error_s.size(); ++k) {
-        perr += r.abs_error_s[k];
-        pbase += r.baseline_abs_error_s[k];
-      }
-      pn += r.abs_error_s.size();
-      for (const auto& s : r.phase_starts) {
-        start_err[s.phase].push_back(s.error_s);
-        start_base[s.phase].push_back(s.baseline_error_s);
-      }
-      for (const auto& [rule, n] : r.alert_counts) alerts[rule] += n;
-      ++annotations;
-    }
-    err += perr;
-    base += pbase;
-    seconds += pn;
-    per_procedure.push_back({{"id", procs[i].id}, {"annotations", procs[i].annotations.size()},
-                             {"duration_s", an::ProcedureDuration(procs[i].annotations[0])},
-                             {"mae_s", perr / static_cast<double>(pn)}, {"baseline_mae_s", pbase / static_cast<double>(pn)}});
-  }
+  const an::LeaveOneOutResult r = an::EvaluateLeaveOneOut(procs, options);
   json starts = json::array();
-  for (const auto& [phase, errs] : start_err) {
-    std::vector<double> abs_e, abs_b;
-    for (double e : errs) abs_e.push_back(std::abs(e));
-    for (double e : start_base[phase]) abs_b.push_back(std::abs(e));
-    starts.push_back({{"phase", phase}, {"count", errs.size()}, {"mae_s", an::Mean(abs_e)},
-                      {"mean_error_s", an::Mean(errs)}, {"baseline_mae_s", an::Mean(abs_b)}});
-  }
+  for (const auto& s : r.phase_starts)
+    starts.push_back({{"phase", s.phase}, {"count", s.count}, {"mae_s", s.mae_s}, {"mean_error_s", s.mean_error_s},
+                      {"baseline_mae_s", s.baseline_mae_s}});
+  json per_procedure = json::array();
+  for (const auto& p : r.per_procedure)
+    per_procedure.push_back({{"id", p.id}, {"annotations", p.annotations}, {"duration_s", p.duration_s},
+                             {"mae_s", p.mae_s}, {"baseline_mae_s", p.baseline_mae_s}});
   json out;
   out["data"] = args.get("data");
-  out["procedures"] = procs.size();
-  out["annotations"] = annotations;
-  out["seconds"] = seconds;
-  out["mae_s"] = err / static_cast<double>(seconds);
-  out["baseline_mae_s"] = base / static_cast<double>(seconds);
-  out["ratio"] = err / base;
+  out["procedures"] = r.procedures;
+  out["annotations"] = r.annotations;
+  out["seconds"] = r.seconds;
+  out["mae_s"] = r.mae_s;
+  out["baseline_mae_s"] = r.baseline_mae_s;
+  out["ratio"] = r.ratio;
   out["phase_start_errors"] = starts;
-  out["anomalies"] = alerts;
+  out["anomalies"] = r.alert_counts;
   out["per_procedure"] = per_procedure;
   out["procedure_span"] = args.has("lengths")
                               ? "first phase start to the video end (--lengths)"

@@ -1,0 +1,41 @@
+// Leave-one-procedure-out evaluation of the remaining-time prediction, the figures of
+// `smart-trocar eval phases`: for each procedure, a model is learned from all the others (all their
+// annotations), and each of its annotations is replayed second by second (phase_replay.h). Errors are
+// pooled over every replayed second of every annotation of every procedure.
+// Thread-safety: a free function on values.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "analytics/timeline/phase_replay.h"
+
+namespace st::analytics {
+
+struct PhaseStartSummary {
+  std::string phase;
+  int count = 0;
+  double mae_s = 0.0, mean_error_s = 0.0, baseline_mae_s = 0.0;
+};
+
+struct ProcedureSummary {
+  std::string id;
+  int annotations = 0;
+  double duration_s = 0.0;  // of its first annotation
+  double mae_s = 0.0, baseline_mae_s = 0.0;
+};
+
+struct LeaveOneOutResult {
+  int procedures = 0, annotations = 0;
+  long long seconds = 0;
+  double mae_s = 0.0, baseline_mae_s = 0.0, ratio = 0.0;
+  std::vector<PhaseStartSummary> phase_starts;
+  std::map<std::string, int> alert_counts;
+  std::vector<ProcedureSummary> per_procedure;
+};
+
+// Throws std::invalid_argument with fewer than two procedures.
+LeaveOneOutResult EvaluateLeaveOneOut(const std::vector<AnnotatedProcedure>& procedures,
+                                      const ReplayOptions& options = {}, const ModelLearningOptions& learning = {});
+
+}  // namespace st::analytics
