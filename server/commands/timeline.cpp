@@ -1,4 +1,5 @@
-// smart-trocar timeline --tools tools.csv [--procedure MODEL] [--catalog instruments.json] --out events.json
+// smart-trocar timeline --tools tools.csv [--procedure MODEL] [--catalog instruments.json] [--safety rules.json]
+//                       --out events.json
 // Runs a recorded session's tool CSV through the live ProcedureMonitor (the same code the service runs
 // during a session) and writes its timeline: events, alerts, the phase segments it recognised and the
 // predictions it made, every minute and at every event.
@@ -66,11 +67,12 @@ std::map<std::string, std::pair<std::string, std::string>> ReadCatalog(const std
 }
 
 int Timeline(const std::vector<std::string>& argv) {
-  st::cli::Args args("smart-trocar timeline --tools tools.csv [--procedure MODEL] [--catalog instruments.json] --out events.json",
+  st::cli::Args args("smart-trocar timeline --tools tools.csv [--procedure MODEL] [--catalog instruments.json] [--safety rules.json] --out events.json",
                      "Builds the procedure timeline (events, phases, predicted end, anomalies, safety alerts) of a tool CSV.");
   args.option("tools", "FILE", "tool CSV (DESIGN.md format)", std::nullopt, true)
       .option("procedure", "MODEL", "procedure model JSON (default: the embedded laparoscopic cholecystectomy)")
       .option("catalog", "FILE", "instrument catalog giving each code its name and type")
+      .option("safety", "FILE", "safety rules JSON: no-fly zones, idle and speed limits (default limits, no zones)")
       .option("out", "FILE", "events JSON to write", std::nullopt, true);
   args.parse(argv);
   const an::ProcedureModel model = args.has("procedure") ? st::server::ReadProcedureModel(args.get("procedure"))
@@ -80,7 +82,9 @@ int Timeline(const std::vector<std::string>& argv) {
   auto rows = st::server::ReadToolCsv(std::filesystem::path(args.get("tools")));
   std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.sample.t_us < b.sample.t_us; });
 
-  an::ProcedureMonitor monitor(model);
+  an::MonitorOptions options;
+  if (args.has("safety")) options.safety = st::server::ReadSafetyRules(args.get("safety"));
+  an::ProcedureMonitor monitor(model, options);
   json events = json::array(), alerts = json::array(), predictions = json::array(), phases = json::array();
   std::string current_phase;
   double phase_start_s = 0;

@@ -114,6 +114,76 @@ void WriteProcedureModel(const analytics::ProcedureModel& model, const std::file
   if (!out) throw std::runtime_error("failed writing " + path.string());
 }
 
+namespace {
+
+Eigen::Vector3d Point(const json& j, const char* key, const std::string& source, const std::string& where) {
+  if (!j.contains(key) || !j[key].is_array() || j[key].size() != 3 || !j[key][0].is_number() ||
+      !j[key][1].is_number() || !j[key][2].is_number())
+    Fail(source, where + key, "must be an array of three numbers (mm)");
+  return {j[key][0].get<double>(), j[key][1].get<double>(), j[key][2].get<double>()};
+}
+
+}  // namespace
+
+analytics::SafetyRules ParseSafetyRules(const std::string& text, const std::string& source) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw std::invalid_argument(source + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_object()) Fail(source, "the document", "must be a JSON object");
+  analytics::SafetyRules r;
+  if (j.contains("zones")) {
+    if (!j["zones"].is_array()) Fail(source, "zones", "must be an array");
+    for (std::size_t i = 0; i < j["zones"].size(); ++i) {
+      const json& z = j["zones"][i];
+      const std::string where = "zones[" + std::to_string(i) + "].";
+      analytics::NoFlyZone zone;
+      if (!z.is_object() || !z.contains("name") || !z["name"].is_string()) Fail(source, where + "name", "must be a string");
+      zone.name = z["name"].get<std::string>();
+      if (z.contains("box")) {
+        zone.kind = analytics::NoFlyZone::Kind::kBox;
+        zone.a_mm = Point(z["box"], "min_mm", source, where + "box.");
+        zone.b_mm = Point(z["box"], "max_mm", source, where + "box.");
+      } else if (z.contains("sphere")) {
+        zone.kind = analytics::NoFlyZone::Kind::kSphere;
+        zone.a_mm = Point(z["sphere"], "centre_mm", source, where + "sphere.");
+        zone.radius_mm = Number(z["sphere"], "radius_mm", source, where + "sphere.");
+      } else if (z.contains("half_space")) {
+        zone.kind = analytics::NoFlyZone::Kind::kHalfSpace;
+        zone.a_mm = Point(z["half_space"], "point_mm", source, where + "half_space.");
+        zone.b_mm = Point(z["half_space"], "normal_mm", source, where + "half_space.");
+      } else {
+        Fail(source, where.substr(0, where.size() - 1), "needs one of box, sphere, half_space");
+      }
+      r.zones.push_back(zone);
+    }
+  }
+  if (j.contains("idle_types")) {
+    if (!j["idle_types"].is_array()) Fail(source, "idle_types", "must be an array of type names");
+    r.idle_types.clear();
+    for (const auto& t : j["idle_types"]) {
+      if (!t.is_string()) Fail(source, "idle_types", "must be an array of type names");
+      r.idle_types.insert(t.get<std::string>());
+    }
+  }
+  r.idle_limit_s = Number(j, "idle_limit_s", source, "", r.idle_limit_s);
+  r.idle_radius_mm = Number(j, "idle_radius_mm", source, "", r.idle_radius_mm);
+  r.max_tip_speed_mm_s = Number(j, "max_tip_speed_mm_s", source, "", r.max_tip_speed_mm_s);
+  r.speed_window_s = Number(j, "speed_window_s", source, "", r.speed_window_s);
+  if (const auto e = r.Check(); !e.empty()) throw std::invalid_argument(source + ": " + e);
+  return r;
+}
+
+analytics::SafetyRules ReadSafetyRules(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot open safety rules " + path.string());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ParseSafetyRules(ss.str(), path.string());
+}
+
 json EventToJson(const analytics::TimelineEvent& e) {
   return {{"t_s", e.t_us / 1e6}, {"kind", analytics::ToString(e.kind)}, {"port", e.port}, {"instrument", e.instrument},
           {"type", e.type}, {"previous", e.previous}, {"confidence", e.confidence}};

@@ -22,6 +22,15 @@ analytics::ProcedureModel ParseProcedureModel(const std::string& json_text, cons
 analytics::ProcedureModel ReadProcedureModel(const std::filesystem::path& path);
 std::string ProcedureModelToJson(const analytics::ProcedureModel& model);
 void WriteProcedureModel(const analytics::ProcedureModel& model, const std::filesystem::path& path);
+// Safety rules (analytics/timeline/safety_rules.h) as JSON; every field optional except the zones' own:
+//   {"zones": [{"name": "cbd", "box": {"min_mm": [x, y, z], "max_mm": [x, y, z]}},
+//              {"name": "artery", "sphere": {"centre_mm": [x, y, z], "radius_mm": 10}},
+//              {"name": "floor", "half_space": {"point_mm": [x, y, z], "normal_mm": [0, 0, 1]}}],
+//    "idle_types": ["grasper", "retractor"], "idle_limit_s": 300, "idle_radius_mm": 3,
+//    "max_tip_speed_mm_s": 200, "speed_window_s": 0.2}          (room frame, mm; normal points into the zone)
+analytics::SafetyRules ParseSafetyRules(const std::string& json_text, const std::string& source);
+analytics::SafetyRules ReadSafetyRules(const std::filesystem::path& path);
+
 // JSON of the monitor's outputs, with times as t_s (seconds since the session start) as DESIGN.md asks:
 //   event      {"t_s", "kind", "port", "instrument", "type", "previous", "confidence"}
 //   alert      {"t_s", "rule", "port", "instrument", "value", "detail"}

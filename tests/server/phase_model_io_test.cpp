@@ -61,3 +61,22 @@ TEST_CASE("leave-one-out remaining time on POEM beats the baseline", "[phase][ev
   CHECK(r.annotations == 42);
   CHECK(r.ratio < 1.0);
 }
+
+TEST_CASE("safety rules are read from JSON and bad ones name the field", "[phase][io]") {
+  const auto r = st::server::ParseSafetyRules(R"({"zones": [
+      {"name": "cbd", "box": {"min_mm": [0, 0, 0], "max_mm": [10, 10, 10]}},
+      {"name": "artery", "sphere": {"centre_mm": [50, 0, 0], "radius_mm": 8}},
+      {"name": "floor", "half_space": {"point_mm": [0, 0, 300], "normal_mm": [0, 0, 1]}}],
+      "idle_types": ["retractor"], "idle_limit_s": 120, "max_tip_speed_mm_s": 150})", "rules.json");
+  REQUIRE(r.zones.size() == 3);
+  CHECK(r.zones[1].kind == an::NoFlyZone::Kind::kSphere);
+  CHECK(r.zones[1].Depth({50, 0, 2}) == Approx(6));
+  CHECK(r.zones[2].Depth({0, 0, 310}) == Approx(10));
+  CHECK(r.idle_types == std::set<std::string>{"retractor"});
+  CHECK(r.idle_limit_s == 120);
+  CHECK(r.speed_window_s == Approx(0.2));  // default kept
+  CHECK_THROWS_WITH(st::server::ParseSafetyRules(R"({"zones": [{"name": "x", "box": {"min_mm": [0, 0]}}]})", "r.json"),
+                    Catch::Contains("zones[0].box.min_mm"));
+  CHECK_THROWS_WITH(st::server::ParseSafetyRules(R"({"zones": [{"name": "x"}]})", "r.json"), Catch::Contains("box, sphere"));
+  CHECK_THROWS_WITH(st::server::ParseSafetyRules(R"({"max_tip_speed_mm_s": -1})", "r.json"), Catch::Contains("max_tip_speed"));
+}
