@@ -38,11 +38,7 @@ analytics::LogNormal Law(const json& j, const char* key, const std::string& sour
   return {Number(j[key], "log_mean", source, w), Number(j[key], "log_sd", source, w)};
 }
 
-json LawJson(const analytics::LogNormal& l) { return {{"log_mean", l.log_mean}, {"log_sd", l.log_sd}}; }
-
-}  // namespace
-
-analytics::ProcedureModel ParseProcedureModel(const std::string& text, const std::string& source) {
+json ParseObject(const std::string& text, const std::string& source) {
   json j;
   try {
     j = json::parse(text);
@@ -50,6 +46,23 @@ analytics::ProcedureModel ParseProcedureModel(const std::string& text, const std
     throw std::invalid_argument(source + ": not valid JSON: " + e.what());
   }
   if (!j.is_object()) Fail(source, "the document", "must be a JSON object");
+  return j;
+}
+
+std::string ReadText(const std::filesystem::path& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot open " + what + " " + path.string());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+json LawJson(const analytics::LogNormal& l) { return {{"log_mean", l.log_mean}, {"log_sd", l.log_sd}}; }
+
+}  // namespace
+
+analytics::ProcedureModel ParseProcedureModel(const std::string& text, const std::string& source) {
+  const json j = ParseObject(text, source);
   analytics::ProcedureModel m;
   if (!j.contains("name") || !j["name"].is_string()) Fail(source, "name", "must be a string");
   m.name = j["name"].get<std::string>();
@@ -83,11 +96,7 @@ analytics::ProcedureModel ParseProcedureModel(const std::string& text, const std
 }
 
 analytics::ProcedureModel ReadProcedureModel(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot open procedure model " + path.string());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseProcedureModel(ss.str(), path.string());
+  return ParseProcedureModel(ReadText(path, "procedure model"), path.string());
 }
 
 std::string ProcedureModelToJson(const analytics::ProcedureModel& m) {
@@ -126,13 +135,7 @@ Eigen::Vector3d Point(const json& j, const char* key, const std::string& source,
 }  // namespace
 
 analytics::SafetyRules ParseSafetyRules(const std::string& text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw std::invalid_argument(source + ": not valid JSON: " + e.what());
-  }
-  if (!j.is_object()) Fail(source, "the document", "must be a JSON object");
+  const json j = ParseObject(text, source);
   analytics::SafetyRules r;
   if (j.contains("zones")) {
     if (!j["zones"].is_array()) Fail(source, "zones", "must be an array");
@@ -177,11 +180,7 @@ analytics::SafetyRules ParseSafetyRules(const std::string& text, const std::stri
 }
 
 analytics::SafetyRules ReadSafetyRules(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot open safety rules " + path.string());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseSafetyRules(ss.str(), path.string());
+  return ParseSafetyRules(ReadText(path, "safety rules"), path.string());
 }
 
 json EventToJson(const analytics::TimelineEvent& e) {
