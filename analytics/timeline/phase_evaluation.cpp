@@ -11,6 +11,7 @@ LeaveOneOutResult EvaluateLeaveOneOut(const std::vector<AnnotatedProcedure>& pro
     throw std::invalid_argument("leave-one-out needs at least two procedures, found " + std::to_string(procs.size()));
   LeaveOneOutResult out;
   double err = 0, base = 0;
+  long long inside = 0;
   std::map<std::string, PhaseStartSummary> starts;
   std::vector<std::string> first_seen;
   for (std::size_t i = 0; i < procs.size(); ++i) {
@@ -30,6 +31,7 @@ LeaveOneOutResult EvaluateLeaveOneOut(const std::vector<AnnotatedProcedure>& pro
         ps.baseline_mae_s += r.baseline_abs_error_s[k];
       }
       n += static_cast<long long>(r.abs_error_s.size());
+      inside += r.inside_interval;
       for (const auto& s : r.phase_starts) {
         auto& a = starts[s.phase];
         if (a.count == 0) first_seen.push_back(s.phase);
@@ -53,6 +55,7 @@ LeaveOneOutResult EvaluateLeaveOneOut(const std::vector<AnnotatedProcedure>& pro
   out.mae_s = err / static_cast<double>(out.seconds);
   out.baseline_mae_s = base / static_cast<double>(out.seconds);
   out.ratio = base > 0 ? err / base : 0.0;
+  out.interval_coverage = static_cast<double>(inside) / static_cast<double>(out.seconds);
   for (const auto& phase : first_seen) {
     auto s = starts[phase];
     s.mae_s /= s.count;

@@ -29,6 +29,7 @@ struct LeaveOneOutResult {
   int procedures = 0, annotations = 0;
   long long seconds = 0;
   double mae_s = 0.0, baseline_mae_s = 0.0, ratio = 0.0;
+  double interval_coverage = 0.0;  // fraction of seconds whose truth lay in the predicted interval
   std::vector<PhaseStartSummary> phase_starts;
   std::map<std::string, int> alert_counts;
   std::vector<ProcedureSummary> per_procedure;

@@ -46,8 +46,10 @@ ReplayResult ReplayAnnotation(const ProcedureModel& model, const PhaseAnnotation
     }
     pos.elapsed_in_segment_s = t - seg_start;
     pos.elapsed_total_s = t;
-    const double predicted = PredictRemaining(model, pos, options.remaining).median_s;
+    const RemainingTime prediction = PredictRemaining(model, pos, options.remaining);
+    const double predicted = prediction.median_s;
     const double truth = total - t;
+    out.inside_interval += truth >= prediction.low_s && truth <= prediction.high_s;
     const double baseline = std::max(model.mean_total_s - t, 0.0);
     out.abs_error_s.push_back(std::abs(predicted - truth));
     out.baseline_abs_error_s.push_back(std::abs(baseline - truth));

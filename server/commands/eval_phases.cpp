@@ -51,6 +51,8 @@ int EvalPhases(const std::vector<std::string>& argv) {
   out["mae_s"] = r.mae_s;
   out["baseline_mae_s"] = r.baseline_mae_s;
   out["ratio"] = r.ratio;
+  out["interval"] = options.remaining.interval;
+  out["interval_coverage"] = r.interval_coverage;
   out["phase_start_errors"] = starts;
   out["anomalies"] = r.alert_counts;
   out["per_procedure"] = per_procedure;
