@@ -2,9 +2,11 @@
 // every room (simulated cholecystectomies back to back with turnovers), run through one ProcedureMonitor
 // per room with minute ticks, as the service does live. Prints JSON with the wall time against the
 // one-second budget, and the ratio to a baseline measured in the same run: the same events through the
-// event detector alone (what a timeline without phases or predictions costs).
+// event detector alone (what a timeline without phases or predictions costs). It also prints, untimed,
+// the causal phase accuracy of the monitor on 20 simulated procedures fed as frame samples.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -12,6 +14,7 @@
 
 #include "analytics/timeline/cholecystectomy_simulator.h"
 #include "analytics/timeline/procedure_monitor.h"
+#include "analytics/timeline/simulated_accuracy.h"
 #include "server/cli/args.h"
 #include "server/cli/registry.h"
 #include "server/io/procedure_model_io.h"
@@ -84,6 +87,7 @@ int BenchTimeline(const std::vector<std::string>& argv) {
   std::size_t events_out = 0, alerts = 0, predictions = 0;
   std::map<std::string, int> alerts_by_rule;
   const auto t0 = Clock::now();
+  const std::clock_t c0 = std::clock();
   for (const auto& day : days) {
     an::ProcedureMonitor monitor(model);
     auto take = [&](const an::MonitorUpdate& u) {
@@ -101,6 +105,16 @@ int BenchTimeline(const std::vector<std::string>& argv) {
     take(monitor.Finish(day_us));
   }
   const double monitor_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  // CPU time too: the build machine is shared, and wall time there includes other people's work.
+  const double monitor_cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  // Not timed: causal phase accuracy of the same monitor fed frame samples (5 fps, 2 % flicker).
+  const int accuracy_runs = 20;
+  an::PhaseAccuracy accuracy;
+  for (int k = 1; k <= accuracy_runs; ++k) {
+    const auto r = an::SimulatedPhaseAccuracy(model, static_cast<std::uint64_t>(args.get_int("seed")) * 7919 + static_cast<std::uint64_t>(k));
+    accuracy.seconds += r.seconds;
+    accuracy.correct += r.correct;
+  }
   nlohmann::json out = {{"rooms", rooms},
                         {"hours", hours},
                         {"procedures", procedures},
@@ -110,12 +124,15 @@ int BenchTimeline(const std::vector<std::string>& argv) {
                         {"alerts_by_rule", alerts_by_rule},
                         {"predictions", predictions},
                         {"monitor_s", monitor_s},
+                        {"monitor_cpu_s", monitor_cpu_s},
                         {"budget_s", 1.0},
                         {"within_budget", monitor_s < 1.0},
                         {"baseline", "event detector alone, same events"},
                         {"baseline_s", baseline_s},
                         {"baseline_events_out", baseline_events},
-                        {"ratio_to_baseline", baseline_s > 0 ? monitor_s / baseline_s : 0.0}};
+                        {"ratio_to_baseline", baseline_s > 0 ? monitor_s / baseline_s : 0.0},
+                        {"simulated_phase_accuracy", {{"procedures", accuracy_runs}, {"seconds", accuracy.seconds},
+                                                      {"accuracy", accuracy.accuracy()}}}};
   std::cout << out.dump(2) << "\n";
   return 0;
 }

@@ -4,30 +4,17 @@
 #include <catch2/catch.hpp>
 
 #include "analytics/timeline/cholecystectomy_simulator.h"
-#include "analytics/timeline/procedure_monitor.h"
+#include "analytics/timeline/simulated_accuracy.h"
 #include "server/io/procedure_model_io.h"
 
 namespace an = st::analytics;
 
 namespace {
 
-// Feeds the samples in order and reads the estimate at each whole second, only from what came before.
 double CausalAccuracy(const an::ProcedureModel& model, std::uint64_t seed, int* seconds_out = nullptr) {
-  const auto proc = an::SimulateCholecystectomy(model, seed);
-  const auto samples = an::RenderSamples(proc, seed);
-  an::ProcedureMonitor monitor(model);
-  std::size_t next_second = 0, correct = 0, total = 0;
-  for (const auto& s : samples) {
-    while (next_second < proc.phase_of_second.size() && s.t_us >= static_cast<std::int64_t>(next_second) * 1000000) {
-      const auto est = monitor.phase();
-      if (est.phase >= 0 && model.phases[est.phase].name == proc.phase_of_second[next_second]) ++correct;
-      ++total;
-      ++next_second;
-    }
-    monitor.Push(s);
-  }
-  if (seconds_out) *seconds_out = static_cast<int>(total);
-  return static_cast<double>(correct) / static_cast<double>(total);
+  const auto r = an::SimulatedPhaseAccuracy(model, seed);
+  if (seconds_out) *seconds_out = static_cast<int>(r.seconds);
+  return r.accuracy();
 }
 
 }  // namespace
