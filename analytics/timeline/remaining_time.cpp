@@ -85,7 +85,8 @@ RemainingMoments PredictRemainingMoments(const ProcedureModel& model, const Time
   }
   for (int j = 0; j < n; ++j) {
     if (visited.count(j)) continue;
-    if (!(j > pos.phase || (j > max_before && j < pos.phase))) continue;
+    // Phases before the first one seen were skipped (or happened before the recording), not pending.
+    if (!(j > pos.phase || (max_before >= 0 && j > max_before && j < pos.phase))) continue;
     const auto& p = model.phases[j];
     const LogNormal d = Shifted(p.duration, pace, tau2, floor_sd);
     const LogNormal g = Shifted(p.gap, pace, tau2, floor_sd);
