@@ -22,11 +22,14 @@ struct PhaseStartError {
 struct ReplayResult {
   std::vector<double> abs_error_s;           // one per replayed second
   std::vector<double> baseline_abs_error_s;  // idem
+  int inside_interval = 0;                   // seconds whose true remaining time lay in the interval
   std::vector<PhaseStartError> phase_starts;
   std::map<std::string, int> alert_counts;   // rule -> firings
 };
 
 struct ReplayOptions {
+  // Replayed phases are the annotation itself, not a wavering estimate: no dwell before they count.
+  ReplayOptions() { anomalies.min_phase_dwell_s = 0.0; }
   double step_s = 1.0;  // replay step, seconds
   AnomalyOptions anomalies;
   RemainingTimeOptions remaining;

@@ -38,11 +38,7 @@ analytics::LogNormal Law(const json& j, const char* key, const std::string& sour
   return {Number(j[key], "log_mean", source, w), Number(j[key], "log_sd", source, w)};
 }
 
-json LawJson(const analytics::LogNormal& l) { return {{"log_mean", l.log_mean}, {"log_sd", l.log_sd}}; }
-
-}  // namespace
-
-analytics::ProcedureModel ParseProcedureModel(const std::string& text, const std::string& source) {
+json ParseObject(const std::string& text, const std::string& source) {
   json j;
   try {
     j = json::parse(text);
@@ -50,6 +46,23 @@ analytics::ProcedureModel ParseProcedureModel(const std::string& text, const std
     throw std::invalid_argument(source + ": not valid JSON: " + e.what());
   }
   if (!j.is_object()) Fail(source, "the document", "must be a JSON object");
+  return j;
+}
+
+std::string ReadText(const std::filesystem::path& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot open " + what + " " + path.string());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+json LawJson(const analytics::LogNormal& l) { return {{"log_mean", l.log_mean}, {"log_sd", l.log_sd}}; }
+
+}  // namespace
+
+analytics::ProcedureModel ParseProcedureModel(const std::string& text, const std::string& source) {
+  const json j = ParseObject(text, source);
   analytics::ProcedureModel m;
   if (!j.contains("name") || !j["name"].is_string()) Fail(source, "name", "must be a string");
   m.name = j["name"].get<std::string>();
@@ -83,11 +96,7 @@ analytics::ProcedureModel ParseProcedureModel(const std::string& text, const std
 }
 
 analytics::ProcedureModel ReadProcedureModel(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot open procedure model " + path.string());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseProcedureModel(ss.str(), path.string());
+  return ParseProcedureModel(ReadText(path, "procedure model"), path.string());
 }
 
 std::string ProcedureModelToJson(const analytics::ProcedureModel& m) {
@@ -112,6 +121,84 @@ void WriteProcedureModel(const analytics::ProcedureModel& model, const std::file
   if (!out) throw std::invalid_argument("cannot write " + path.string());
   out << ProcedureModelToJson(model);
   if (!out) throw std::runtime_error("failed writing " + path.string());
+}
+
+namespace {
+
+Eigen::Vector3d Point(const json& j, const char* key, const std::string& source, const std::string& where) {
+  if (!j.contains(key) || !j[key].is_array() || j[key].size() != 3 || !j[key][0].is_number() ||
+      !j[key][1].is_number() || !j[key][2].is_number())
+    Fail(source, where + key, "must be an array of three numbers (mm)");
+  return {j[key][0].get<double>(), j[key][1].get<double>(), j[key][2].get<double>()};
+}
+
+}  // namespace
+
+analytics::SafetyRules ParseSafetyRules(const std::string& text, const std::string& source) {
+  const json j = ParseObject(text, source);
+  analytics::SafetyRules r;
+  if (j.contains("zones")) {
+    if (!j["zones"].is_array()) Fail(source, "zones", "must be an array");
+    for (std::size_t i = 0; i < j["zones"].size(); ++i) {
+      const json& z = j["zones"][i];
+      const std::string where = "zones[" + std::to_string(i) + "].";
+      analytics::NoFlyZone zone;
+      if (!z.is_object() || !z.contains("name") || !z["name"].is_string()) Fail(source, where + "name", "must be a string");
+      zone.name = z["name"].get<std::string>();
+      if (z.contains("box")) {
+        zone.kind = analytics::NoFlyZone::Kind::kBox;
+        zone.a_mm = Point(z["box"], "min_mm", source, where + "box.");
+        zone.b_mm = Point(z["box"], "max_mm", source, where + "box.");
+      } else if (z.contains("sphere")) {
+        zone.kind = analytics::NoFlyZone::Kind::kSphere;
+        zone.a_mm = Point(z["sphere"], "centre_mm", source, where + "sphere.");
+        zone.radius_mm = Number(z["sphere"], "radius_mm", source, where + "sphere.");
+      } else if (z.contains("half_space")) {
+        zone.kind = analytics::NoFlyZone::Kind::kHalfSpace;
+        zone.a_mm = Point(z["half_space"], "point_mm", source, where + "half_space.");
+        zone.b_mm = Point(z["half_space"], "normal_mm", source, where + "half_space.");
+      } else {
+        Fail(source, where.substr(0, where.size() - 1), "needs one of box, sphere, half_space");
+      }
+      r.zones.push_back(zone);
+    }
+  }
+  if (j.contains("idle_types")) {
+    if (!j["idle_types"].is_array()) Fail(source, "idle_types", "must be an array of type names");
+    r.idle_types.clear();
+    for (const auto& t : j["idle_types"]) {
+      if (!t.is_string()) Fail(source, "idle_types", "must be an array of type names");
+      r.idle_types.insert(t.get<std::string>());
+    }
+  }
+  r.idle_limit_s = Number(j, "idle_limit_s", source, "", r.idle_limit_s);
+  r.idle_radius_mm = Number(j, "idle_radius_mm", source, "", r.idle_radius_mm);
+  r.max_tip_speed_mm_s = Number(j, "max_tip_speed_mm_s", source, "", r.max_tip_speed_mm_s);
+  r.speed_window_s = Number(j, "speed_window_s", source, "", r.speed_window_s);
+  if (const auto e = r.Check(); !e.empty()) throw std::invalid_argument(source + ": " + e);
+  return r;
+}
+
+analytics::SafetyRules ReadSafetyRules(const std::filesystem::path& path) {
+  return ParseSafetyRules(ReadText(path, "safety rules"), path.string());
+}
+
+json EventToJson(const analytics::TimelineEvent& e) {
+  return {{"t_s", e.t_us / 1e6}, {"kind", analytics::ToString(e.kind)}, {"port", e.port}, {"instrument", e.instrument},
+          {"type", e.type}, {"previous", e.previous}, {"confidence", e.confidence}};
+}
+
+json AlertToJson(const analytics::Alert& a) {
+  return {{"t_s", a.t_us / 1e6}, {"rule", a.rule}, {"port", a.port}, {"instrument", a.instrument},
+          {"value", a.value}, {"detail", a.detail}};
+}
+
+json PredictionToJson(const analytics::Prediction& p) {
+  return {{"t_s", p.t_us / 1e6}, {"phase", p.phase_name}, {"confidence", p.confidence},
+          {"elapsed_in_phase_s", p.elapsed_in_phase_s}, {"elapsed_s", p.elapsed_total_s},
+          {"remaining_s", p.remaining.median_s}, {"remaining_low_s", p.remaining.low_s},
+          {"remaining_high_s", p.remaining.high_s}, {"predicted_end_t_s", p.predicted_end_us / 1e6},
+          {"end_low_t_s", p.end_low_us / 1e6}, {"end_high_t_s", p.end_high_us / 1e6}};
 }
 
 analytics::ProcedureModel DefaultCholecystectomyModel() {
