@@ -29,11 +29,11 @@ cv::Vec3d KelvinRgb(double kelvin) {
   return {c(r), c(g), c(b)};
 }
 
-// A fixed table of standard normal samples; each frame reads it from a seeded offset and stride, which
-// costs a load per pixel instead of a Gaussian draw.
+// A fixed table of standard normal samples; each frame reads a contiguous run of it from a seeded offset,
+// which costs a cached load per value instead of a Gaussian draw.
 const std::vector<float>& NoiseTable() {
   static const std::vector<float> table = [] {
-    std::vector<float> t(1u << 22);
+    std::vector<float> t(1u << 20);
     std::mt19937 rng(12345);
     std::normal_distribution<float> n(0.0f, 1.0f);
     for (auto& v : t) v = n(rng);
@@ -104,7 +104,6 @@ void ApplyImaging(cv::Mat& bgr, const ImagingOptions& o, const cv::Mat& vignette
   const size_t mask = table.size() - 1;
   std::mt19937_64 rng(o.noise_seed);
   size_t pos = rng() & mask;
-  const size_t stride = (rng() & 0xffff) * 2 + 1;  // odd: visits the whole table before repeating
   const float sigma = static_cast<float>(o.noise_sigma);
   const bool noisy = sigma > 0;
   const bool vignetted = !vignette_profile.empty() && o.vignetting > 0;
@@ -119,7 +118,7 @@ void ApplyImaging(cv::Mat& bgr, const ImagingOptions& o, const cv::Mat& vignette
         float x = static_cast<float>(row[3 * u + c]) * f * gains[c];
         if (noisy) {
           x += sigma * table[pos];
-          pos = (pos + stride) & mask;
+          pos = (pos + 1) & mask;
         }
         row[3 * u + c] = cv::saturate_cast<uchar>(x);
       }

@@ -43,24 +43,6 @@ PlanarTexture PlanarTexture::FromPoster(const PosterMap& map, const cv::Mat& art
   return PlanarTexture(art, map.png_top_left_mm, map.mm_per_px);
 }
 
-void PlanarTexture::SampleLevel(int level, float u0, float v0, float* bgr) const {
-  const cv::Mat& img = levels_[static_cast<size_t>(level)];
-  const float scale = 1.0f / static_cast<float>(1 << level);
-  const float offset = 0.5f * static_cast<float>((1 << level) - 1);
-  float u = (u0 - offset) * scale, v = (v0 - offset) * scale;
-  u = std::min(std::max(u, 0.0f), static_cast<float>(img.cols - 1));
-  v = std::min(std::max(v, 0.0f), static_cast<float>(img.rows - 1));
-  const int iu = std::min(static_cast<int>(u), img.cols - 2 < 0 ? 0 : img.cols - 2);
-  const int iv = std::min(static_cast<int>(v), img.rows - 2 < 0 ? 0 : img.rows - 2);
-  const float fu = u - static_cast<float>(iu), fv = v - static_cast<float>(iv);
-  const int du = img.cols > 1 ? 3 : 0;
-  const size_t step = img.rows > 1 ? img.step[0] : 0;
-  const uchar* p = img.data + static_cast<size_t>(iv) * img.step[0] + static_cast<size_t>(iu) * 3;
-  const float w00 = (1 - fu) * (1 - fv), w10 = fu * (1 - fv), w01 = (1 - fu) * fv, w11 = fu * fv;
-  for (int c = 0; c < 3; ++c)
-    bgr[c] = w00 * p[c] + w10 * p[du + c] + w01 * p[step + static_cast<size_t>(c)] + w11 * p[step + static_cast<size_t>(du + c)];
-}
-
 void PlanarTexture::Sample(float x_mm, float y_mm, float footprint_mm, float* bgr) const {
   const float u0 = (x_mm - static_cast<float>(top_left_mm_.x())) * inv_mm_per_texel_;
   const float v0 = (static_cast<float>(top_left_mm_.y()) - y_mm) * inv_mm_per_texel_;

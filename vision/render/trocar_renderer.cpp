@@ -79,8 +79,8 @@ std::vector<Occluder> RandomOccluders(std::uint64_t seed, int count, double min_
   return out;
 }
 
-TrocarRenderer::TrocarRenderer(const PinholeCamera& camera, std::shared_ptr<const CeilingScene> scene)
-    : camera_(camera), scene_(std::move(scene)) {
+TrocarRenderer::TrocarRenderer(const PinholeCamera& camera, std::shared_ptr<const CeilingScene> scene, bool trilinear)
+    : camera_(camera), trilinear_(trilinear), scene_(std::move(scene)) {
   if (auto e = camera.Check(); !e.empty()) throw std::invalid_argument("trocar renderer camera: " + e);
   if (!scene_) throw std::invalid_argument("trocar renderer needs a ceiling scene");
   const int w = camera.width, h = camera.height;
@@ -126,8 +126,9 @@ void TrocarRenderer::RenderCeiling(const Eigen::Isometry3d& room_from_camera, cv
         const float t = -c.z() / dz;
         const float px = c.x() + t * dx, py = c.y() + t * dy;
         const float footprint = t * ray_dn_[base + u] / std::sqrt(-dz);
-        if (poster.Contains(px, py)) poster.Sample(px, py, footprint, col);
-        else ceiling.Sample(px, py, footprint, col);
+        const PlanarTexture& tex = poster.Contains(px, py) ? poster : ceiling;
+        if (trilinear_) tex.Sample(px, py, footprint, col);
+        else tex.SampleNearestLevel(px, py, footprint, col);
       }
       row[3 * u] = static_cast<uchar>(col[0] + 0.5f);
       row[3 * u + 1] = static_cast<uchar>(col[1] + 0.5f);
@@ -162,17 +163,15 @@ void TrocarRenderer::RenderInstrument(const TrocarFrameSpec& spec, const Instrum
     const double a = 2 * M_PI * k / 64;
     grow(C + R * (std::cos(a) * H + std::sin(a) * E1), 1.0);
   }
-  bool shaft_near_edge = false;
-  for (int k = 0; k <= 64; ++k) {
-    const Eigen::Vector3d p = A + (s_top * k / 64.0) * U;
-    if (p.z() >= 1.0) grow(p, rs);
-    else shaft_near_edge = true;
-  }
-  if (shaft_near_edge) {  // the shaft leaves through the image border; bound it by the whole image side
-    u0 = std::min(u0, 0);
-    v0 = std::min(v0, 0);
-    u1 = std::max(u1, camera_.width - 1);
-    v1 = std::max(v1, camera_.height - 1);
+  // The shaft from the pivot to the handle, clipped to the part 5 mm or more in front of the lens; the
+  // clipped end projects beyond the image border, which the bounding box then reaches.
+  const double near_z = 5.0;
+  const Eigen::Vector3d s0 = A, s1 = A + s_top * U;
+  if (s0.z() >= near_z || s1.z() >= near_z) {
+    double a0 = 0, a1 = 1;
+    if (s0.z() < near_z) a0 = (near_z - s0.z()) / (s1.z() - s0.z());
+    if (s1.z() < near_z) a1 = (near_z - s0.z()) / (s1.z() - s0.z());
+    for (int k = 0; k <= 32; ++k) grow(s0 + (a0 + (a1 - a0) * k / 32.0) * (s1 - s0), rs);
   }
   u0 = std::max(u0, 0);
   v0 = std::max(v0, 0);

@@ -88,8 +88,9 @@ struct TrocarFrame {
 
 class TrocarRenderer {
  public:
-  // Throws std::invalid_argument for an invalid camera or a null scene.
-  TrocarRenderer(const PinholeCamera& camera, std::shared_ptr<const CeilingScene> scene);
+  // Throws std::invalid_argument for an invalid camera or a null scene. trilinear: blend the two mip
+  // levels around each footprint (smoother level transitions, ~1.6x slower) instead of the nearest one.
+  TrocarRenderer(const PinholeCamera& camera, std::shared_ptr<const CeilingScene> scene, bool trilinear = false);
 
   // The full frame: geometry, occluders, instrument, imaging effects and ground truth.
   TrocarFrame Render(const TrocarFrameSpec& spec) const;
@@ -101,6 +102,7 @@ class TrocarRenderer {
  private:
   void RenderInstrument(const TrocarFrameSpec& spec, const InstrumentPoseInTrocar& pose, cv::Mat& bgr, cv::Mat& mask) const;
   PinholeCamera camera_;
+  bool trilinear_ = false;
   std::shared_ptr<const CeilingScene> scene_;
   std::vector<float> ray_x_, ray_y_, ray_dn_;  // per pixel, row-major
   cv::Mat vignette_profile_;
