@@ -17,8 +17,8 @@ struct CeilingClutterOptions {
   // Side of the square ceiling texture around the room origin, mm: covers the view of a camera 1.7 m
   // below tilted 20 degrees (about 2.4 m x 1.8 m plus the tilt's reach).
   double extent_mm = 7000.0;
-  // Ceiling texel, mm. Tiles and lamps have no fine detail; 4 mm keeps the texture at 3 MB.
-  double mm_per_texel = 4.0;
+  // Ceiling texel, mm. Tiles and lamps have no fine detail; 8 mm keeps the texture at 2.3 MB, in cache.
+  double mm_per_texel = 8.0;
   double tile_mm = 600.0;  // suspended-ceiling grid pitch
   int lamps = 6;           // surgical-room panel lights, placed off the poster
   int vents = 4;           // air vents with slats

@@ -101,27 +101,30 @@ void ApplyImaging(cv::Mat& bgr, const ImagingOptions& o, const cv::Mat& vignette
   const float g = static_cast<float>(o.gain);
   const float gains[3] = {g * wb[0], g * wb[1], g * wb[2]};
   const auto& table = NoiseTable();
-  const size_t mask = table.size() - 1;
+  const size_t n_table = table.size();
   std::mt19937_64 rng(o.noise_seed);
-  size_t pos = rng() & mask;
   const float sigma = static_cast<float>(o.noise_sigma);
-  const bool noisy = sigma > 0;
   const bool vignetted = !vignette_profile.empty() && o.vignetting > 0;
   if (vignetted && vignette_profile.size() != bgr.size()) throw std::invalid_argument("imaging: vignette profile size differs from the image");
   const float strength = static_cast<float>(o.vignetting);
+  const int n = 3 * bgr.cols;
+  if (static_cast<size_t>(n) >= n_table) throw std::invalid_argument("imaging: image row longer than the noise table");
+  std::vector<float> row_gain(static_cast<size_t>(n)), zeros(static_cast<size_t>(n), 0.0f);
   for (int v = 0; v < bgr.rows; ++v) {
     uchar* row = bgr.ptr<uchar>(v);
     const float* vig = vignetted ? vignette_profile.ptr<float>(v) : nullptr;
     for (int u = 0; u < bgr.cols; ++u) {
       const float f = vignetted ? 1.0f - strength * vig[u] : 1.0f;
-      for (int c = 0; c < 3; ++c) {
-        float x = static_cast<float>(row[3 * u + c]) * f * gains[c];
-        if (noisy) {
-          x += sigma * table[pos];
-          pos = (pos + 1) & mask;
-        }
-        row[3 * u + c] = cv::saturate_cast<uchar>(x);
-      }
+      row_gain[static_cast<size_t>(3 * u)] = f * gains[0];
+      row_gain[static_cast<size_t>(3 * u + 1)] = f * gains[1];
+      row_gain[static_cast<size_t>(3 * u + 2)] = f * gains[2];
+    }
+    // Each row reads a contiguous run of the table from a seeded start, so the loop below vectorises.
+    const float* noise = sigma > 0 ? table.data() + rng() % (n_table - static_cast<size_t>(n)) : zeros.data();
+    const float* g = row_gain.data();
+    for (int j = 0; j < n; ++j) {
+      const float x = static_cast<float>(row[j]) * g[j] + sigma * noise[j] + 0.5f;
+      row[j] = static_cast<uchar>(x < 0.0f ? 0.0f : (x > 255.0f ? 255.0f : x));
     }
   }
   if (o.jpeg_quality > 0) {

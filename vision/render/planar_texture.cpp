@@ -30,6 +30,21 @@ PlanarTexture::PlanarTexture(const cv::Mat& image, const Eigen::Vector2d& top_le
   if (!(mm_per_texel > 0)) throw std::invalid_argument("planar texture scale must be positive");
   levels_.push_back(image.isContinuous() ? image.clone() : image.clone());
   while (levels_.back().cols > 2 || levels_.back().rows > 2) levels_.push_back(HalfSize(levels_.back()));
+  for (size_t l = 0; l < levels_.size(); ++l) {
+    const cv::Mat& img = levels_[l];
+    LevelView v;
+    v.data = img.data;
+    v.step = img.step[0];
+    v.du = img.cols > 1 ? 3 : 0;
+    v.dv = img.rows > 1 ? img.step[0] : 0;
+    v.scale = 1.0f / static_cast<float>(1 << l);
+    v.offset = 0.5f * static_cast<float>((1 << l) - 1);
+    v.umax = static_cast<float>(img.cols - 1);
+    v.vmax = static_cast<float>(img.rows - 1);
+    v.iumax = std::max(img.cols - 2, 0);
+    v.ivmax = std::max(img.rows - 2, 0);
+    views_.push_back(v);
+  }
   min_x_ = top_left_mm.x() - 0.5 * mm_per_texel;
   max_x_ = top_left_mm.x() + (image.cols - 0.5) * mm_per_texel;
   max_y_ = top_left_mm.y() + 0.5 * mm_per_texel;

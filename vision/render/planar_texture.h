@@ -43,33 +43,44 @@ class PlanarTexture {
   void Sample(float x_mm, float y_mm, float footprint_mm, float* bgr) const;
   // Faster: bilinear in the single level nearest to the footprint (no blend between levels).
   inline void SampleNearestLevel(float x_mm, float y_mm, float footprint_mm, float* bgr) const;
+  // Fixed-point bilinear (1/256 texel weights) straight to 8-bit BGR: the renderer's hot path.
+  inline void SampleAtLevelU8(float x_mm, float y_mm, int level, uchar* bgr) const;
+  // The same in two steps, for loops that compute levels in bulk.
+  inline int LevelFor(float footprint_mm) const;
+  // The same from the squared footprint (no square root in the caller's loop).
+  inline int LevelForSquared(float footprint2_mm2) const;
+  inline void SampleAtLevel(float x_mm, float y_mm, int level, float* bgr) const;
 
   double mm_per_texel() const { return mm_per_texel_; }
   int level_count() const { return static_cast<int>(levels_.size()); }
 
  private:
+  // What sampling needs of a level, flattened so the hot loop touches one small struct.
+  struct LevelView {
+    const uchar* data;
+    size_t step, du, dv;  // row stride; next texel across (3 or 0) and down (step or 0) for 1-texel levels
+    float scale, offset, umax, vmax;
+    int iumax, ivmax;  // largest top-left texel of a bilinear quad
+  };
   void SampleLevel(int level, float u0, float v0, float* bgr) const {
-    const cv::Mat& img = levels_[static_cast<size_t>(level)];
-    const float scale = 1.0f / static_cast<float>(1 << level);
-    const float offset = 0.5f * static_cast<float>((1 << level) - 1);
-    float u = (u0 - offset) * scale, v = (v0 - offset) * scale;
-    const float umax = static_cast<float>(img.cols - 1), vmax = static_cast<float>(img.rows - 1);
-    u = u < 0.0f ? 0.0f : (u > umax ? umax : u);
-    v = v < 0.0f ? 0.0f : (v > vmax ? vmax : v);
+    const LevelView& L = views_[static_cast<size_t>(level)];
+    float u = (u0 - L.offset) * L.scale, v = (v0 - L.offset) * L.scale;
+    u = u < 0.0f ? 0.0f : (u > L.umax ? L.umax : u);
+    v = v < 0.0f ? 0.0f : (v > L.vmax ? L.vmax : v);
     int iu = static_cast<int>(u), iv = static_cast<int>(v);
-    if (iu > img.cols - 2) iu = std::max(img.cols - 2, 0);
-    if (iv > img.rows - 2) iv = std::max(img.rows - 2, 0);
+    iu = iu > L.iumax ? L.iumax : iu;
+    iv = iv > L.ivmax ? L.ivmax : iv;
     const float fu = u - static_cast<float>(iu), fv = v - static_cast<float>(iv);
-    const size_t du = img.cols > 1 ? 3 : 0;
-    const size_t step = img.rows > 1 ? img.step[0] : 0;
-    const uchar* p = img.data + static_cast<size_t>(iv) * img.step[0] + static_cast<size_t>(iu) * 3;
-    const uchar* q = p + step;
+    const uchar* p = L.data + static_cast<size_t>(iv) * L.step + static_cast<size_t>(iu) * 3;
+    const uchar* q = p + L.dv;
+    const size_t du = L.du;
     const float w00 = (1 - fu) * (1 - fv), w10 = fu * (1 - fv), w01 = (1 - fu) * fv, w11 = fu * fv;
     bgr[0] = w00 * p[0] + w10 * p[du] + w01 * q[0] + w11 * q[du];
     bgr[1] = w00 * p[1] + w10 * p[du + 1] + w01 * q[1] + w11 * q[du + 1];
     bgr[2] = w00 * p[2] + w10 * p[du + 2] + w01 * q[2] + w11 * q[du + 2];
   }
-  std::vector<cv::Mat> levels_;  // CV_8UC3, level 0 first, down to a few texels
+  std::vector<cv::Mat> levels_;
+  std::vector<LevelView> views_;  // CV_8UC3, level 0 first, down to a few texels
   Eigen::Vector2d top_left_mm_ = Eigen::Vector2d::Zero();
   double mm_per_texel_ = 1.0;
   float inv_mm_per_texel_ = 1.0f;
@@ -88,6 +99,49 @@ inline void PlanarTexture::SampleNearestLevel(float x_mm, float y_mm, float foot
     level = std::min(static_cast<int>((bits >> 23) & 0xff) - 127, static_cast<int>(levels_.size()) - 1);
   }
   SampleLevel(level, u0, v0, bgr);
+}
+
+inline void PlanarTexture::SampleAtLevelU8(float x_mm, float y_mm, int level, uchar* bgr) const {
+  const LevelView& L = views_[static_cast<size_t>(level)];
+  float u = ((x_mm - static_cast<float>(top_left_mm_.x())) * inv_mm_per_texel_ - L.offset) * L.scale;
+  float v = ((static_cast<float>(top_left_mm_.y()) - y_mm) * inv_mm_per_texel_ - L.offset) * L.scale;
+  u = u < 0.0f ? 0.0f : (u > L.umax ? L.umax : u);
+  v = v < 0.0f ? 0.0f : (v > L.vmax ? L.vmax : v);
+  const int fu_all = static_cast<int>(u * 256.0f), fv_all = static_cast<int>(v * 256.0f);
+  int iu = fu_all >> 8, iv = fv_all >> 8;
+  int fu = fu_all & 255, fv = fv_all & 255;
+  if (iu > L.iumax) { fu += (iu - L.iumax) << 8; iu = L.iumax; }
+  if (iv > L.ivmax) { fv += (iv - L.ivmax) << 8; iv = L.ivmax; }
+  const uchar* p = L.data + static_cast<size_t>(iv) * L.step + static_cast<size_t>(iu) * 3;
+  const uchar* q = p + L.dv;
+  const size_t du = L.du;
+  const unsigned w00 = static_cast<unsigned>((256 - fu) * (256 - fv)), w10 = static_cast<unsigned>(fu * (256 - fv));
+  const unsigned w01 = static_cast<unsigned>((256 - fu) * fv), w11 = static_cast<unsigned>(fu * fv);
+  for (int c = 0; c < 3; ++c)
+    bgr[c] = static_cast<uchar>((w00 * p[c] + w10 * p[du + c] + w01 * q[c] + w11 * q[du + c] + 32768u) >> 16);
+}
+
+inline int PlanarTexture::LevelFor(float footprint_mm) const {
+  const float ratio = footprint_mm * inv_mm_per_texel_ * 1.41421356f;
+  if (ratio < 2.0f) return 0;
+  std::uint32_t bits;
+  std::memcpy(&bits, &ratio, sizeof bits);
+  const int level = static_cast<int>((bits >> 23) & 0xff) - 127;
+  return level < static_cast<int>(views_.size()) - 1 ? level : static_cast<int>(views_.size()) - 1;
+}
+
+inline int PlanarTexture::LevelForSquared(float footprint2_mm2) const {
+  // round(log2(ratio)) = floor(log2(2 ratio^2) / 2), read from the float exponent of 2 ratio^2.
+  const float r2 = footprint2_mm2 * inv_mm_per_texel_ * inv_mm_per_texel_ * 2.0f;
+  if (r2 < 4.0f) return 0;
+  std::uint32_t bits;
+  std::memcpy(&bits, &r2, sizeof bits);
+  const int level = (static_cast<int>((bits >> 23) & 0xff) - 127) >> 1;
+  return level < static_cast<int>(views_.size()) - 1 ? level : static_cast<int>(views_.size()) - 1;
+}
+
+inline void PlanarTexture::SampleAtLevel(float x_mm, float y_mm, int level, float* bgr) const {
+  SampleLevel(level, (x_mm - static_cast<float>(top_left_mm_.x())) * inv_mm_per_texel_, (static_cast<float>(top_left_mm_.y()) - y_mm) * inv_mm_per_texel_, bgr);
 }
 
 }  // namespace st::vision

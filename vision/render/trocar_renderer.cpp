@@ -14,6 +14,56 @@ namespace {
 
 inline float Clamp01(float x) { return x < 0 ? 0 : (x > 1 ? 1 : x); }
 
+// Per-row column spans [first, last] covering the convex hull of points, widened by margin_px; rows the
+// hull misses get first > last. Used to visit only the pixels near a projected disc or shaft.
+struct RowSpans {
+  int v0 = 0, v1 = -1;
+  std::vector<int> first, last;
+  bool covers(int u, int v) const { return v >= v0 && v <= v1 && u >= first[static_cast<size_t>(v - v0)] && u <= last[static_cast<size_t>(v - v0)]; }
+};
+
+RowSpans SpansOfHull(const std::vector<cv::Point2f>& points, float margin_px, int width, int height) {
+  RowSpans spans;
+  if (points.size() < 3) return spans;
+  std::vector<cv::Point2f> hull;
+  cv::convexHull(points, hull);
+  float ymin = 1e30f, ymax = -1e30f;
+  for (const auto& p : hull) {
+    ymin = std::min(ymin, p.y);
+    ymax = std::max(ymax, p.y);
+  }
+  spans.v0 = std::max(0, static_cast<int>(std::floor(ymin - margin_px)));
+  spans.v1 = std::min(height - 1, static_cast<int>(std::ceil(ymax + margin_px)));
+  if (spans.v0 > spans.v1) return spans;
+  const size_t rows = static_cast<size_t>(spans.v1 - spans.v0 + 1);
+  std::vector<float> lo(rows, 1e30f), hi(rows, -1e30f);
+  // Each hull edge, and each vertex, widens the rows within margin of its y range.
+  for (size_t k = 0; k < hull.size(); ++k) {
+    const cv::Point2f a = hull[k], b = hull[(k + 1) % hull.size()];
+    const float ya = std::min(a.y, b.y) - margin_px, yb = std::max(a.y, b.y) + margin_px;
+    for (int v = std::max(spans.v0, static_cast<int>(std::floor(ya))); v <= std::min(spans.v1, static_cast<int>(std::ceil(yb))); ++v) {
+      float x;
+      if (std::abs(b.y - a.y) < 1e-6f) {
+        lo[static_cast<size_t>(v - spans.v0)] = std::min({lo[static_cast<size_t>(v - spans.v0)], a.x, b.x});
+        hi[static_cast<size_t>(v - spans.v0)] = std::max({hi[static_cast<size_t>(v - spans.v0)], a.x, b.x});
+        continue;
+      }
+      const float t = std::clamp((static_cast<float>(v) - a.y) / (b.y - a.y), 0.0f, 1.0f);
+      x = a.x + t * (b.x - a.x);
+      lo[static_cast<size_t>(v - spans.v0)] = std::min(lo[static_cast<size_t>(v - spans.v0)], x);
+      hi[static_cast<size_t>(v - spans.v0)] = std::max(hi[static_cast<size_t>(v - spans.v0)], x);
+    }
+  }
+  spans.first.resize(rows);
+  spans.last.resize(rows);
+  // The edge slopes can be steep: widen horizontally by the margin divided by the smallest sine, bounded.
+  for (size_t r = 0; r < rows; ++r) {
+    spans.first[r] = std::max(0, static_cast<int>(std::floor(lo[r] - 3 * margin_px)));
+    spans.last[r] = std::min(width - 1, static_cast<int>(std::ceil(hi[r] + 3 * margin_px)));
+  }
+  return spans;
+}
+
 void DrawOccluder(const Occluder& o, cv::Mat& bgr, cv::Mat& mask) {
   const cv::Point2f c(static_cast<float>(o.centre_px.x()), static_cast<float>(o.centre_px.y()));
   const cv::Size2f axes(static_cast<float>(0.5 * o.size_px), static_cast<float>(0.5 * o.size_px * o.aspect));
@@ -114,25 +164,47 @@ void TrocarRenderer::RenderCeiling(const Eigen::Isometry3d& room_from_camera, cv
   const PlanarTexture& poster = scene_->poster();
   const PlanarTexture& ceiling = scene_->ceiling();
   const float r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2), r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
+  const float cx = c.x(), cy = c.y(), cz = c.z();
+  // Two passes per row: the geometry (branch-free, vectorisable) into row buffers, then the texture reads.
+  std::vector<float> hit_x(static_cast<size_t>(w)), hit_y(static_cast<size_t>(w)), foot(static_cast<size_t>(w));
+  const float pminx = static_cast<float>(poster.min_x_mm()), pmaxx = static_cast<float>(poster.max_x_mm());
+  const float pminy = static_cast<float>(poster.min_y_mm()), pmaxy = static_cast<float>(poster.max_y_mm());
   for (int v = 0; v < h; ++v) {
     uchar* row = bgr.ptr<uchar>(v);
     const size_t base = static_cast<size_t>(v) * w;
+    const float* rx = ray_x_.data() + base;
+    const float* ry = ray_y_.data() + base;
+    const float* rdn = ray_dn_.data() + base;
+    float* hx = hit_x.data();
+    float* hy = hit_y.data();
+    float* fp = foot.data();
     for (int u = 0; u < w; ++u) {
-      const float x = ray_x_[base + u], y = ray_y_[base + u];
+      const float x = rx[u], y = ry[u];
       const float dz = r20 * x + r21 * y + r22;
-      float col[3] = {60, 60, 60};  // a ray that never meets the ceiling sees the dark room
-      if (dz < -1e-4f) {
-        const float dx = r00 * x + r01 * y + r02, dy = r10 * x + r11 * y + r12;
-        const float t = -c.z() / dz;
-        const float px = c.x() + t * dx, py = c.y() + t * dy;
-        const float footprint = t * ray_dn_[base + u] / std::sqrt(-dz);
-        const PlanarTexture& tex = poster.Contains(px, py) ? poster : ceiling;
-        if (trilinear_) tex.Sample(px, py, footprint, col);
-        else tex.SampleNearestLevel(px, py, footprint, col);
+      const float dx = r00 * x + r01 * y + r02, dy = r10 * x + r11 * y + r12;
+      const float dzc = dz < -1e-4f ? dz : -1e-4f;
+      const float t = -cz / dzc;
+      hx[u] = cx + t * dx;
+      hy[u] = cy + t * dy;
+      // Squared footprint; negative marks a ray that never meets the ceiling.
+      fp[u] = dz < -1e-4f ? t * t * rdn[u] * rdn[u] / -dzc : -1.0f;
+    }
+    for (int u = 0; u < w; ++u) {
+      uchar* out = row + 3 * u;
+      if (fp[u] < 0) {  // the dark room beyond the ceiling's edge
+        out[0] = out[1] = out[2] = 60;
+        continue;
       }
-      row[3 * u] = static_cast<uchar>(col[0] + 0.5f);
-      row[3 * u + 1] = static_cast<uchar>(col[1] + 0.5f);
-      row[3 * u + 2] = static_cast<uchar>(col[2] + 0.5f);
+      const float px = hx[u], py = hy[u];
+      const bool on_poster = px >= pminx && px <= pmaxx && py >= pminy && py <= pmaxy;
+      const PlanarTexture& tex = on_poster ? poster : ceiling;
+      if (trilinear_) {
+        float col[3];
+        tex.Sample(px, py, std::sqrt(fp[u]), col);
+        for (int k = 0; k < 3; ++k) out[k] = static_cast<uchar>(col[k] + 0.5f);
+      } else {
+        tex.SampleAtLevelU8(px, py, tex.LevelForSquared(fp[u]), out);
+      }
     }
   }
 }
@@ -148,105 +220,131 @@ void TrocarRenderer::RenderInstrument(const TrocarFrameSpec& spec, const Instrum
   const double R = st.marker_radius_mm, rim = 1.5, rs = 0.5 * st.shaft_diameter_mm;
   const double s_disc = (pose.disc_centre).dot(pose.axis_u), s_top = s_disc + 150.0;  // handle above the disc
 
-  // Image bounding box of the disc and of the shaft's part in front of the camera.
-  int u0 = camera_.width, v0 = camera_.height, u1 = -1, v1 = -1;
-  auto grow = [&](const Eigen::Vector3d& p, double radius_mm) {
+  // Row spans of the disc and of the shaft's part in front of the camera, from the convex hulls of
+  // projected outline samples (projection keeps both nearly convex; the margin covers the bowing of
+  // the distortion between samples and the anti-aliasing ramp).
+  std::vector<cv::Point2f> disc_pts, shaft_pts;
+  const float big = 4.0f * static_cast<float>(camera_.width + camera_.height);
+  auto project_clamped = [&](const Eigen::Vector3d& p, std::vector<cv::Point2f>& out) {
     if (p.z() < 1.0) return;
     const Eigen::Vector2d px = camera_.project(p);
-    const double pr = radius_mm * camera_.fx / p.z() * 1.5 + 3;
-    u0 = std::min(u0, static_cast<int>(std::floor(px.x() - pr)));
-    u1 = std::max(u1, static_cast<int>(std::ceil(px.x() + pr)));
-    v0 = std::min(v0, static_cast<int>(std::floor(px.y() - pr)));
-    v1 = std::max(v1, static_cast<int>(std::ceil(px.y() + pr)));
+    out.emplace_back(std::clamp(static_cast<float>(px.x()), -big, big), std::clamp(static_cast<float>(px.y()), -big, big));
   };
-  for (int k = 0; k < 64; ++k) {
-    const double a = 2 * M_PI * k / 64;
-    grow(C + R * (std::cos(a) * H + std::sin(a) * E1), 1.0);
+  for (int k = 0; k < 72; ++k) {
+    const double a = 2 * M_PI * k / 72;
+    project_clamped(C + (R + 0.5) * (std::cos(a) * H + std::sin(a) * E1), disc_pts);
   }
   // The shaft from the pivot to the handle, clipped to the part 5 mm or more in front of the lens; the
-  // clipped end projects beyond the image border, which the bounding box then reaches.
+  // clipped end projects beyond the image border. Outline samples: the axis offset by the radius
+  // sideways to the view.
   const double near_z = 5.0;
   const Eigen::Vector3d s0 = A, s1 = A + s_top * U;
   if (s0.z() >= near_z || s1.z() >= near_z) {
     double a0 = 0, a1 = 1;
     if (s0.z() < near_z) a0 = (near_z - s0.z()) / (s1.z() - s0.z());
     if (s1.z() < near_z) a1 = (near_z - s0.z()) / (s1.z() - s0.z());
-    for (int k = 0; k <= 32; ++k) grow(s0 + (a0 + (a1 - a0) * k / 32.0) * (s1 - s0), rs);
+    for (int k = 0; k <= 48; ++k) {
+      const Eigen::Vector3d p = s0 + (a0 + (a1 - a0) * k / 48.0) * (s1 - s0);
+      Eigen::Vector3d side = U.cross(p);
+      side = side.norm() > 1e-9 ? Eigen::Vector3d(side.normalized()) : Eigen::Vector3d::UnitX();
+      project_clamped(p + 1.05 * rs * side, shaft_pts);
+      project_clamped(p - 1.05 * rs * side, shaft_pts);
+    }
   }
-  u0 = std::max(u0, 0);
-  v0 = std::max(v0, 0);
-  u1 = std::min(u1, camera_.width - 1);
-  v1 = std::min(v1, camera_.height - 1);
-  if (u0 > u1 || v0 > v1) return;
+  const RowSpans disc_spans = SpansOfHull(disc_pts, 2.0f, camera_.width, camera_.height);
+  const RowSpans shaft_spans = SpansOfHull(shaft_pts, 2.0f, camera_.width, camera_.height);
+  const int v0 = std::min(disc_spans.v0 <= disc_spans.v1 ? disc_spans.v0 : camera_.height, shaft_spans.v0 <= shaft_spans.v1 ? shaft_spans.v0 : camera_.height);
+  const int v1 = std::max(disc_spans.v0 <= disc_spans.v1 ? disc_spans.v1 : -1, shaft_spans.v0 <= shaft_spans.v1 ? shaft_spans.v1 : -1);
+  if (v0 > v1) return;
 
+  // Per-pixel work in float: positions are within a metre of the lens, far inside float precision.
   const cv::Vec3b c0 = PaletteBgr(st.colour0), c1 = PaletteBgr(st.colour1);
-  const Eigen::Vector3d glare_centre = C + R * (spec.disc_glare_at.x() * H + spec.disc_glare_at.y() * E1);
-  const double glare_radius = R / 3.0;
-  const double cdotU = C.dot(U);
+  const Eigen::Vector3f Cf = C.cast<float>(), Uf = U.cast<float>(), Hf = H.cast<float>(), Af = A.cast<float>();
+  const Eigen::Vector3f Gf = (C + R * (spec.disc_glare_at.x() * H + spec.disc_glare_at.y() * E1)).cast<float>();
+  const float Rf = static_cast<float>(R), rimf = static_cast<float>(rim), rsf = static_cast<float>(rs);
+  const float glare_radius = Rf / 3.0f, glare = static_cast<float>(spec.disc_glare);
+  const float cdotU = Cf.dot(Uf), s_topf = static_cast<float>(s_top);
+  const float au = Af.dot(Uf);
+  const float shaft_base[3] = {78, 76, 74};  // dark coated steel
   for (int v = v0; v <= v1; ++v) {
     uchar* row = bgr.ptr<uchar>(v);
     uchar* mrow = mask.ptr<uchar>(v);
+    const bool disc_row = v >= disc_spans.v0 && v <= disc_spans.v1, shaft_row = v >= shaft_spans.v0 && v <= shaft_spans.v1;
+    int u0 = camera_.width, u1 = -1;
+    if (disc_row) {
+      u0 = std::min(u0, disc_spans.first[static_cast<size_t>(v - disc_spans.v0)]);
+      u1 = std::max(u1, disc_spans.last[static_cast<size_t>(v - disc_spans.v0)]);
+    }
+    if (shaft_row) {
+      u0 = std::min(u0, shaft_spans.first[static_cast<size_t>(v - shaft_spans.v0)]);
+      u1 = std::max(u1, shaft_spans.last[static_cast<size_t>(v - shaft_spans.v0)]);
+    }
     for (int u = u0; u <= u1; ++u) {
       const size_t i = static_cast<size_t>(v) * camera_.width + u;
-      const Eigen::Vector3d r(ray_x_[i], ray_y_[i], 1.0);
-      const double dn = ray_dn_[i];
-      // Disc.
-      double td = -1, ad = 0;
-      double disc_col[3] = {0, 0, 0};
-      const double denom = r.dot(U);
-      if (std::abs(denom) > 1e-9) {
-        const double t = cdotU / denom;
-        if (t > 0) {
-          const Eigen::Vector3d q = t * r - C;
-          const double rho = q.norm();
-          const double fp = t * dn / std::sqrt(std::abs(denom));
-          ad = Clamp01(static_cast<float>((R - rho) / fp + 0.5));
-          if (ad > 0) {
-            td = t;
-            const double w_half0 = Clamp01(static_cast<float>(q.dot(H) / fp + 0.5));
-            const double w_face = Clamp01(static_cast<float>((R - rim - rho) / fp + 0.5));
-            double glare = 0;
-            if (spec.disc_glare > 0) {
-              const double g = (t * r - glare_centre).norm() / glare_radius;
-              glare = spec.disc_glare * std::exp(-g * g * 2.0);
-            }
-            for (int k = 0; k < 3; ++k) {
-              const double face = w_half0 * c0[k] + (1 - w_half0) * c1[k];
-              const double lit = w_face * face + (1 - w_face) * 20.0;
-              disc_col[k] = lit + glare * (255.0 - lit);
+      const float rx = ray_x_[i], ry = ray_y_[i], dn = ray_dn_[i];
+      // Disc: the plane through C with normal U.
+      float td = -1, ad = 0, disc_col[3] = {0, 0, 0};
+      if (disc_row && disc_spans.covers(u, v)) {
+        const float denom = rx * Uf.x() + ry * Uf.y() + Uf.z();
+        if (std::abs(denom) > 1e-9f) {
+          const float t = cdotU / denom;
+          if (t > 0) {
+            const float qx = t * rx - Cf.x(), qy = t * ry - Cf.y(), qz = t - Cf.z();
+            const float rho2 = qx * qx + qy * qy + qz * qz;
+            const float fp = t * dn / std::sqrt(std::abs(denom));
+            if (rho2 < (Rf + fp) * (Rf + fp)) {
+              const float rho = std::sqrt(rho2);
+              ad = Clamp01((Rf - rho) / fp + 0.5f);
+              if (ad > 0) {
+                td = t;
+                const float w_half0 = Clamp01((qx * Hf.x() + qy * Hf.y() + qz * Hf.z()) / fp + 0.5f);
+                const float w_face = Clamp01((Rf - rimf - rho) / fp + 0.5f);
+                float g = 0;
+                if (glare > 0) {
+                  const float gx = t * rx - Gf.x(), gy = t * ry - Gf.y(), gz = t - Gf.z();
+                  const float gd2 = (gx * gx + gy * gy + gz * gz) / (glare_radius * glare_radius);
+                  g = glare * std::exp(-2.0f * gd2);
+                }
+                for (int k = 0; k < 3; ++k) {
+                  const float face = w_half0 * c0[k] + (1 - w_half0) * c1[k];
+                  const float lit = w_face * face + (1 - w_face) * 20.0f;
+                  disc_col[k] = lit + g * (255.0f - lit);
+                }
+              }
             }
           }
         }
       }
-      // Shaft: the cylinder |(p - A) x U| = rs, for axial positions 0..s_top.
-      double ts = -1, as = 0;
-      double shaft_col[3] = {0, 0, 0};
-      const Eigen::Vector3d rxu = r.cross(U);
-      const double rxu2 = rxu.squaredNorm();
-      if (rxu2 > 1e-12) {
-        const double dperp = std::abs(A.dot(rxu)) / std::sqrt(rxu2);
-        // Ray parameter of the closest approach to the axis: minimises |t r - A - s U|.
-        const double rr = r.dot(r), ru = r.dot(U), ar = A.dot(r), au = A.dot(U);
-        const double tc = (ar - ru * au) / (rr - ru * ru);
-        if (tc > 0) {
-          const double fp = tc * dn / std::sqrt(r.norm());
-          as = Clamp01(static_cast<float>((rs - dperp) / fp + 0.5));
-          if (as > 0) {
-            // Front hit (or the closest approach for a silhouette pixel).
-            const double half_chord = dperp < rs ? std::sqrt(rs * rs - dperp * dperp) / std::sqrt(rxu2 / rr) / std::sqrt(rr) : 0.0;
-            const double t = std::max(1e-6, tc - half_chord);
-            const Eigen::Vector3d p = t * r;
-            const double s = (p - A).dot(U);
-            if (s >= 0 && s <= s_top) {
+      // Shaft: the cylinder about the axis (A, U) of radius rs, for axial positions 0..s_top.
+      float ts = -1, as = 0, shaft_col[3] = {0, 0, 0};
+      if (shaft_row && shaft_spans.covers(u, v)) {
+        // r x U, with r = (rx, ry, 1).
+        const float cx = ry * Uf.z() - Uf.y(), cy = Uf.x() - rx * Uf.z(), cz = rx * Uf.y() - ry * Uf.x();
+        const float rxu2 = cx * cx + cy * cy + cz * cz;
+        if (rxu2 > 1e-12f) {
+          const float inv_rxu = 1.0f / std::sqrt(rxu2);
+          const float dperp = std::abs(Af.x() * cx + Af.y() * cy + Af.z() * cz) * inv_rxu;
+          const float rr = rx * rx + ry * ry + 1.0f, ru = rx * Uf.x() + ry * Uf.y() + Uf.z(), ar = Af.x() * rx + Af.y() * ry + Af.z();
+          const float tc = (ar - ru * au) / (rr - ru * ru);  // closest approach to the axis
+          const float rn = std::sqrt(rr);
+          const float fp = tc * dn / std::sqrt(rn);
+          if (tc > 0 && dperp < rsf + 0.5f * fp) {
+            as = Clamp01((rsf - dperp) / fp + 0.5f);
+            const float half_chord = dperp < rsf ? std::sqrt(rsf * rsf - dperp * dperp) * inv_rxu : 0.0f;
+            const float t = std::max(1e-6f, tc - half_chord);
+            const float px = t * rx - Af.x(), py = t * ry - Af.y(), pz = t - Af.z();
+            const float sax = px * Uf.x() + py * Uf.y() + pz * Uf.z();
+            if (sax >= 0 && sax <= s_topf) {
               ts = t;
-              Eigen::Vector3d n = p - A - s * U;
-              const double nn = n.norm();
-              n = nn > 1e-9 ? Eigen::Vector3d(n / nn) : Eigen::Vector3d(-r.normalized());
-              const double facing = std::abs(n.dot(r.normalized()));
-              const double spec_hl = std::pow(facing, 24.0);
-              const double shade = 0.35 + 0.45 * facing;
-              const double base[3] = {78, 76, 74};  // dark coated steel
-              for (int k = 0; k < 3; ++k) shaft_col[k] = std::min(255.0, base[k] * shade * 1.6 + 150.0 * spec_hl);
+              float nx = px - sax * Uf.x(), ny = py - sax * Uf.y(), nz = pz - sax * Uf.z();
+              const float nn = std::sqrt(nx * nx + ny * ny + nz * nz);
+              float facing = 1.0f;
+              if (nn > 1e-9f) facing = std::abs(nx * rx + ny * ry + nz) / (nn * rn);
+              float hl = facing * facing;  // facing^24 for the specular stripe
+              hl *= hl;
+              hl = hl * hl * hl * hl * hl * hl;
+              const float shade = 0.35f + 0.45f * facing;
+              for (int k = 0; k < 3; ++k) shaft_col[k] = std::min(255.0f, shaft_base[k] * shade * 1.6f + 150.0f * hl);
             } else {
               as = 0;
             }
@@ -255,8 +353,8 @@ void TrocarRenderer::RenderInstrument(const TrocarFrameSpec& spec, const Instrum
       }
       if (ad <= 0 && as <= 0) continue;
       // Composite far first, then near.
-      double out[3] = {double(row[3 * u]), double(row[3 * u + 1]), double(row[3 * u + 2])};
-      auto over = [&](const double* col, double alpha) {
+      float out[3] = {float(row[3 * u]), float(row[3 * u + 1]), float(row[3 * u + 2])};
+      auto over = [&](const float* col, float alpha) {
         for (int k = 0; k < 3; ++k) out[k] = out[k] * (1 - alpha) + col[k] * alpha;
       };
       const bool disc_nearer = ad > 0 && (as <= 0 || td < ts);
@@ -268,8 +366,8 @@ void TrocarRenderer::RenderInstrument(const TrocarFrameSpec& spec, const Instrum
         over(shaft_col, as);
       }
       for (int k = 0; k < 3; ++k) row[3 * u + k] = cv::saturate_cast<uchar>(out[k]);
-      if (disc_nearer ? ad >= 0.5 : (as < 0.5 && ad >= 0.5)) mrow[u] = 1;
-      else if (as >= 0.5) mrow[u] = 2;
+      if (disc_nearer ? ad >= 0.5f : (as < 0.5f && ad >= 0.5f)) mrow[u] = 1;
+      else if (as >= 0.5f) mrow[u] = 2;
     }
   }
 }
