@@ -2,6 +2,8 @@
 // says, and a frame is a pure function of its spec.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include <opencv2/core.hpp>
@@ -124,4 +126,23 @@ TEST_CASE("rig and catalog: 21 codes, defaults valid", "[vision][rig]") {
   const Eigen::Isometry3d t = DefaultTrocarFromCamera();
   CHECK(t.linear().determinant() == Approx(1.0));
   CHECK(t.translation().z() == Approx(90.0));
+}
+
+TEST_CASE("rig.json round-trips with its camera file and names bad fields", "[vision][rig]") {
+  const auto dir = std::filesystem::temp_directory_path() / "st_render_rig_test";
+  std::filesystem::create_directories(dir);
+  Rig rig;
+  rig.port = "P3";
+  rig.camera = StandardTrocarCamera();
+  rig.trocar_from_camera = DefaultTrocarFromCamera();
+  SaveCamera(rig.camera, dir / "camera.yaml");
+  SaveRig(rig, dir / "rig.json");
+  const Rig back = LoadRig(dir / "rig.json");
+  CHECK(back.port == "P3");
+  CHECK(back.camera.fx == Approx(rig.camera.fx));
+  CHECK(back.trocar_from_camera.isApprox(rig.trocar_from_camera, 1e-9));
+  std::ofstream(dir / "bad.json") << "{\"port\": \"P1\", \"camera\": \"camera.yaml\", \"trocar_from_camera\": {\"position_mm\": [0, 0]}}";
+  CHECK_THROWS_WITH(LoadRig(dir / "bad.json"), Catch::Contains("position_mm"));
+  CHECK_THROWS_WITH(LoadRig(dir / "missing.json"), Catch::Contains("missing.json"));
+  std::filesystem::remove_all(dir);
 }

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "vision/poster/palette.h"
+#include "vision/rig/text_file.h"
 
 namespace st::vision {
 namespace {
@@ -243,11 +244,7 @@ PosterMap PosterMapFromJson(const std::string& text, const std::string& what) {
 }
 
 PosterMap LoadPosterMap(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read poster map " + path.string());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return PosterMapFromJson(ss.str(), "poster map " + path.string());
+  return PosterMapFromJson(ReadTextFile(path, "poster map"), "poster map " + path.string());
 }
 
 void SavePosterMap(const PosterMap& map, const std::filesystem::path& path) {

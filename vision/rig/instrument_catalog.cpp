@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "vision/poster/palette.h"
+#include "vision/rig/text_file.h"
 
 namespace st::vision {
 namespace {
@@ -64,11 +65,7 @@ InstrumentCatalog InstrumentCatalogFromJson(const std::string& text, const std::
 }
 
 InstrumentCatalog LoadInstrumentCatalog(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read instrument catalog " + path.string());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return InstrumentCatalogFromJson(ss.str(), "instrument catalog " + path.string());
+  return InstrumentCatalogFromJson(ReadTextFile(path, "instrument catalog"), "instrument catalog " + path.string());
 }
 
 InstrumentCatalog DefaultInstrumentCatalog() {

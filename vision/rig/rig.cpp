@@ -1,5 +1,7 @@
 #include "vision/rig/rig.h"
 
+#include "vision/rig/text_file.h"
+
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -31,14 +33,11 @@ PinholeCamera StandardTrocarCamera() {
 }
 
 Rig LoadRig(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read rig " + path.string());
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string text = ReadTextFile(path, "rig");
   const std::string who = "rig " + path.string();
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(ss.str());
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(who + ": not valid JSON: " + e.what());
   }
