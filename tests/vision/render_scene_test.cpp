@@ -53,6 +53,26 @@ TEST_CASE("trocar frame: disc at its projected centre, crosses projected, same s
   // Tip = pivot - insertion * axis, in the room.
   const Eigen::Vector3d tip = room_from_trocar * Eigen::Vector3d(-150 * PoseInTrocar(tool).axis_u);
   CHECK((frame.instrument.tip_in_room - tip).norm() < 1e-9);
+  // Roll convention: half 0 (colour0, red) lies along half0_dir from the centre, half 1 (blue) opposite.
+  {
+    const InstrumentPoseInTrocar pose = PoseInTrocar(tool);
+    const Eigen::Isometry3d camera_from_trocar = spec.trocar_from_camera.inverse();
+    int checked = 0;
+    for (double side : {0.6, -0.6}) {
+      for (double along : {-0.3, 0.0, 0.3}) {
+        const Eigen::Vector3d e1 = pose.axis_u.cross(pose.half0_dir);
+        const Eigen::Vector3d p = camera_from_trocar * (pose.disc_centre + tool.marker_radius_mm * (side * pose.half0_dir + along * e1));
+        const Eigen::Vector2d px = renderer.camera().project(p);
+        const int iu = static_cast<int>(std::lround(px.x())), iv = static_cast<int>(std::lround(px.y()));
+        if (frame.instrument_mask.at<uchar>(iv, iu) != 1) continue;  // the shaft is in front here
+        const cv::Vec3b c = frame.image.at<cv::Vec3b>(iv, iu);
+        if (side > 0) CHECK(c[2] > c[0] + 60);  // red half
+        else CHECK(c[0] > c[2] + 60);           // blue half
+        ++checked;
+      }
+    }
+    CHECK(checked >= 3);
+  }
   // Crosses: visible points lie on the dark outline or white centre, never on an occluder.
   int visible = 0;
   for (const auto& ct : frame.crosses) visible += ct.visible_points > 0;
