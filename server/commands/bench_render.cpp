@@ -61,13 +61,6 @@ int BenchRender(const std::vector<std::string>& argv) {
   for (int i = 0; i < frames; ++i)
     poses.push_back(st::vision::LookingUpPose({300 * uni(rng), 300 * uni(rng), 1400 + 300 * uni(rng)}, M_PI * uni(rng), 0.35 * uni(rng), 0.35 * uni(rng)));
 
-  std::vector<double> ceiling_ms, full_ms, full_jpeg_ms, warp_ms;
-  cv::Mat image;
-  for (int i = 0; i < frames; ++i) {
-    const auto a = Clock::now();
-    renderer.RenderCeiling(poses[static_cast<size_t>(i)], image);
-    ceiling_ms.push_back(Ms(a, Clock::now()));
-  }
   st::vision::InstrumentState instrument;
   instrument.insertion_mm = 150;
   auto spec_for = [&](int i, int jpeg) {
@@ -83,21 +76,9 @@ int BenchRender(const std::vector<std::string>& argv) {
     spec.imaging.jpeg_quality = jpeg;
     return spec;
   };
-  for (int i = 0; i < frames; ++i) {
-    const auto spec = spec_for(i, 0);
-    const auto a = Clock::now();
-    const auto frame = renderer.Render(spec);
-    full_ms.push_back(Ms(a, Clock::now()));
-  }
-  for (int i = 0; i < frames; ++i) {
-    const auto spec = spec_for(i, 85);
-    const auto a = Clock::now();
-    const auto frame = renderer.Render(spec);
-    full_jpeg_ms.push_back(Ms(a, Clock::now()));
-  }
-  // Baseline: the homography of the poster plane into an ideal camera, warped with bilinear sampling.
-  cv::Mat warped;
-  for (int i = 0; i < frames; ++i) {
+  // The baseline: the homography of the poster plane into an ideal camera (no distortion, no area
+  // filtering, no effects), warped by OpenCV with bilinear sampling.
+  auto homography = [&](int i) {
     const Eigen::Isometry3d camera_from_room = poses[static_cast<size_t>(i)].inverse();
     const Eigen::Matrix3d K = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(camera.camera_matrix().val);
     Eigen::Matrix3d Hm;
@@ -108,22 +89,60 @@ int BenchRender(const std::vector<std::string>& argv) {
     cv::Matx33d Hcv;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) Hcv(r, c) = H(r, c);
-    const auto a = Clock::now();
-    cv::warpPerspective(art, warped, Hcv, cv::Size(camera.width, camera.height), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(230, 230, 230));
+    return Hcv;
+  };
+  const cv::Mat profile = st::vision::MakeVignetteProfile(camera.width, camera.height);
+  // Interleaved per pose, so that a change in the machine's load touches every measurement alike.
+  std::vector<double> ceiling_ms, full_ms, full_jpeg_ms, warp_ms, imaging_ms, jpeg_ms;
+  cv::Mat image, warped;
+  for (int i = 0; i < frames; ++i) {
+    auto a = Clock::now();
+    renderer.RenderCeiling(poses[static_cast<size_t>(i)], image);
+    ceiling_ms.push_back(Ms(a, Clock::now()));
+    {
+      const auto spec = spec_for(i, 0);
+      a = Clock::now();
+      const auto frame = renderer.Render(spec);
+      full_ms.push_back(Ms(a, Clock::now()));
+    }
+    {
+      const auto spec = spec_for(i, 85);
+      a = Clock::now();
+      const auto frame = renderer.Render(spec);
+      full_jpeg_ms.push_back(Ms(a, Clock::now()));
+    }
+    // Breakdown: the imaging effects alone (blur, gain, white balance, vignetting, noise), then the JPEG trip.
+    cv::Mat img = image.clone();
+    a = Clock::now();
+    st::vision::ApplyImaging(img, spec_for(i, 0).imaging, profile);
+    imaging_ms.push_back(Ms(a, Clock::now()));
+    st::vision::ImagingOptions only_jpeg;
+    only_jpeg.vignetting = 0;
+    only_jpeg.jpeg_quality = 85;
+    a = Clock::now();
+    st::vision::ApplyImaging(img, only_jpeg, cv::Mat());
+    jpeg_ms.push_back(Ms(a, Clock::now()));
+    const cv::Matx33d H = homography(i);
+    a = Clock::now();
+    cv::warpPerspective(art, warped, H, cv::Size(camera.width, camera.height), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(230, 230, 230));
     warp_ms.push_back(Ms(a, Clock::now()));
   }
   nlohmann::json out;
   out["image"] = {camera.width, camera.height};
   out["threads"] = 1;
-  out["clock"] = "CLOCK_THREAD_CPUTIME_ID (CPU time of the rendering thread, immune to other load)";
+  out["clock"] = "CLOCK_THREAD_CPUTIME_ID (CPU time of the rendering thread: excludes time other processes hold the core, though a loaded machine still slows it through shared caches and SMT; compare the ratios against the baseline measured interleaved in the same run)";
   out["frames"] = frames;
   out["ceiling_only"] = Figures(ceiling_ms);
   out["full_frame_standard_no_jpeg"] = Figures(full_ms);
   out["full_frame_standard_jpeg85"] = Figures(full_jpeg_ms);
   out["baseline_opencv_warpPerspective"] = Figures(warp_ms);
+  out["breakdown_imaging_effects"] = Figures(imaging_ms);
+  out["breakdown_jpeg85_round_trip"] = Figures(jpeg_ms);
   out["ratio_full_jpeg_vs_baseline_time"] = st::analytics::Median(full_jpeg_ms) / st::analytics::Median(warp_ms);
+  out["ratio_ceiling_vs_baseline_time"] = st::analytics::Median(ceiling_ms) / st::analytics::Median(warp_ms);
   out["target_fps"] = 100;
-  out["meets_target"] = 1000.0 / st::analytics::Median(full_jpeg_ms) >= 100.0;
+  out["meets_target_full_frame_jpeg"] = 1000.0 / st::analytics::Median(full_jpeg_ms) >= 100.0;
+  out["meets_target_full_frame_no_jpeg"] = 1000.0 / st::analytics::Median(full_ms) >= 100.0;
   std::cout << out.dump(2) << "\n";
   return 0;
 }

@@ -182,12 +182,14 @@ void TrocarRenderer::RenderCeiling(const Eigen::Isometry3d& room_from_camera, cv
       const float x = rx[u], y = ry[u];
       const float dz = r20 * x + r21 * y + r22;
       const float dx = r00 * x + r01 * y + r02, dy = r10 * x + r11 * y + r12;
-      const float dzc = dz < -1e-4f ? dz : -1e-4f;
+      const float dzc = std::min(dz, -1e-4f);
       const float t = -cz / dzc;
       hx[u] = cx + t * dx;
       hy[u] = cy + t * dy;
-      // Squared footprint; negative marks a ray that never meets the ceiling.
-      fp[u] = dz < -1e-4f ? t * t * rdn[u] * rdn[u] / -dzc : -1.0f;
+      // Squared footprint, with the sign of "meets the ceiling" (dz < -1e-4): rays that never meet it get
+      // a negative value. Written without branches so that the loop vectorises.
+      const float meets = static_cast<float>(dz < -1e-4f);
+      fp[u] = meets * (t * t * rdn[u] * rdn[u] / -dzc) + (meets - 1.0f);
     }
     for (int u = 0; u < w; ++u) {
       uchar* out = row + 3 * u;
