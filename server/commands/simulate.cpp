@@ -206,7 +206,8 @@ void SimulateEndoscope(const fs::path& out, int frames, std::uint64_t seed, bool
     t.open_freq = 0.2 + 0.4 * uni(rng);
     tracks.push_back(t);
   }
-  const double smoke_base = uni(rng) < 0.5 ? 0.0 : 0.3 * uni(rng);
+  // Half of the sequences have surgical smoke drifting through, at 0.15-0.5 density.
+  const double smoke_base = uni(rng) < 0.5 ? 0.0 : 0.15 + 0.35 * uni(rng);
   json truth;
   truth["scene"] = stereo ? "stereo" : "endoscope";
   truth["seed"] = seed;
@@ -227,7 +228,7 @@ void SimulateEndoscope(const fs::path& out, int frames, std::uint64_t seed, bool
       ins.roll_rad = 0.3 * std::sin(0.7 * t + tr.phase[0]);
       spec.instruments.push_back(ins);
     }
-    spec.smoke = std::clamp(smoke_base + 0.15 * std::sin(0.3 * t), 0.0, 1.0);
+    spec.smoke = smoke_base > 0 ? std::clamp(smoke_base * (1.0 + 0.3 * std::sin(0.3 * t)), 0.0, 1.0) : 0.0;
     spec.haze_phase = t;
     spec.imaging.noise_sigma = 2;
     spec.imaging.vignetting = 0.4;

@@ -413,7 +413,8 @@ TrocarFrame TrocarRenderer::Render(const TrocarFrameSpec& spec) const {
       const Eigen::Vector2d px = camera_.project(p);
       const int iu = static_cast<int>(std::lround(px.x())), iv = static_cast<int>(std::lround(px.y()));
       if (iu < 0 || iv < 0 || iu >= camera_.width || iv >= camera_.height) continue;
-      if (frame.occluder_mask.at<uchar>(iv, iu) == 0) ++seen;
+      // Seen: the disc is the front surface there (not the shaft, not an occluder).
+      if (frame.occluder_mask.at<uchar>(iv, iu) == 0 && frame.instrument_mask.at<uchar>(iv, iu) == 1) ++seen;
     }
     it.rim_visible_fraction = static_cast<double>(seen) / samples;
   }

@@ -74,7 +74,7 @@ struct InstrumentTruth {
   Eigen::Vector2d disc_centre_px = Eigen::Vector2d::Zero();
   Eigen::Vector3d tip_in_room = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis_in_room = Eigen::Vector3d::Zero();
-  double rim_visible_fraction = 0.0;  // of the rim's circumference inside the image and unoccluded
+  double rim_visible_fraction = 0.0;  // of the rim's circumference inside the image, hidden neither by the shaft nor an occluder
 };
 
 struct TrocarFrame {
