@@ -9,11 +9,14 @@ function(st_embed_files target dir globs)
   file(GLOB files CONFIGURE_DEPENDS ${patterns})
   list(SORT files)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/${target}.cpp)
+  # A list in COMMAND would be split into separate arguments; pass it as one with escaped separators.
+  string(REPLACE ";" "$<SEMICOLON>" files_arg "${files}")
   add_custom_command(
     OUTPUT ${out}
-    COMMAND ${CMAKE_COMMAND} -DOUT=${out} -DDIR=${dir} "-DFILES=${files}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_gen.cmake
+    COMMAND ${CMAKE_COMMAND} -DOUT=${out} -DDIR=${dir} "-DFILES=${files_arg}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_gen.cmake
     DEPENDS ${files} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_gen.cmake
-    COMMENT "Embedding ${dir}")
+    COMMENT "Embedding ${dir}"
+    VERBATIM)
   add_library(${target} STATIC ${out})
   target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 endfunction()
