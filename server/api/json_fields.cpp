@@ -11,6 +11,11 @@ nlohmann::json ParseBody(const std::string& body) {
     return nlohmann::json::parse(body);
   } catch (const nlohmann::json::parse_error& e) {
     throw ApiError(ErrorCode::kBadJson, "", "at byte " + std::to_string(e.byte));
+  } catch (const nlohmann::json::out_of_range& e) {
+    // 1e999 and the like: a number literal beyond double range, which would be infinite.
+    throw ApiError(ErrorCode::kNotFinite, "", e.what());
+  } catch (const nlohmann::json::exception& e) {
+    throw ApiError(ErrorCode::kBadJson, "", e.what());
   }
 }
 

@@ -142,12 +142,14 @@ void Router::mount(httplib::Server& server) {
     else throw std::logic_error("unsupported method " + route.method);
   }
   // httplib answers unknown paths (404) and over-limit bodies (413) itself; give them catalogue bodies.
+  // httplib calls this for every status >= 400, ours included: only fill responses that have no body.
   server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    if (!res.body.empty()) return;
     SecurityHeaders(res);
     if (res.status == 413) SendError(res, ApiError(ErrorCode::kTooLarge));
     else if (res.status == 404) SendError(res, ApiError(ErrorCode::kNotFound, "", "no such route"));
     else if (res.status == 405) SendError(res, ApiError(ErrorCode::kMethodNotAllowed));
-    else if (res.body.empty()) SendError(res, ApiError(res.status >= 500 ? ErrorCode::kInternal : ErrorCode::kBadJson));
+    else SendError(res, ApiError(res.status >= 500 ? ErrorCode::kInternal : ErrorCode::kBadJson));
   });
 }
 
