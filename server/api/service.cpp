@@ -1,5 +1,10 @@
 #include "server/api/service.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <iostream>
 
 namespace st::server::api {
@@ -7,13 +12,19 @@ namespace st::server::api {
 Service::Service(config::ServiceConfig config, ServiceParts parts)
     : config_(std::move(config)), hub_(static_cast<std::size_t>(config_.sse_queue)) {
   if (const auto why = config_.Check(); !why.empty()) throw std::invalid_argument("configuration: " + why);
+  if (config_.db_path != ":memory:" && !std::filesystem::exists(config_.db_path)) {
+    // Created readable by its owner only before SQLite opens it; the -wal and -shm files inherit the mode.
+    const int fd = ::open(config_.db_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+    if (fd < 0) throw std::runtime_error("cannot create database " + config_.db_path + ": " + std::strerror(errno));
+    ::close(fd);
+  }
   store_ = store::OpenSqliteStore(config_.db_path);
   analyzer_ = parts.analyzer ? std::move(parts.analyzer) : analysis::MakeDefaultAnalyzer();
   auth_ = std::make_unique<auth::TokenAuthenticator>(*store_);
   std::optional<std::filesystem::path> token_file = parts.token_file;
   const bool memory = config_.db_path == ":memory:";
   if (!token_file && !memory) token_file = std::filesystem::absolute(config_.db_path).parent_path() / "admin.token";
-  if (token_file) bootstrap_file_ = auth::EnsureBootstrapAdmin(*store_, *token_file);
+  if (token_file) bootstrap_file_ = auth::EnsureBootstrapAdmin(*store_, std::filesystem::weakly_canonical(*token_file));
   pipeline_ = std::make_unique<ingest::IngestPipeline>(*store_, *analyzer_, hub_, metrics_);
   const auto upload_dir = memory ? std::filesystem::temp_directory_path() / "smart-trocar-uploads"
                                  : std::filesystem::absolute(config_.db_path).parent_path() / "uploads";

@@ -163,7 +163,10 @@ TEST_CASE("a trainee token reads only its own trainee's data", "[server][auth]")
 TEST_CASE("tokens are stored hashed, revocation takes effect at once, the bootstrap file is 0600", "[server][auth]") {
   TestService t;
   const auto perms = std::filesystem::status(t.dir() / "admin.token").permissions();
-  CHECK((perms & std::filesystem::perms::all) == (std::filesystem::perms::owner_read | std::filesystem::perms::owner_write));
+  const auto owner_only = std::filesystem::perms::owner_read | std::filesystem::perms::owner_write;
+  CHECK((perms & std::filesystem::perms::all) == owner_only);
+  for (const char* file : {"test.db", "test.db-wal"})
+    CHECK((std::filesystem::status(t.dir() / file).permissions() & std::filesystem::perms::all) == owner_only);
   const auto created = t.post("/api/v1/tokens", {{"role", "coordinator"}});
   REQUIRE(created.status == 201);
   const std::string secret = created.body["token"];
