@@ -80,6 +80,18 @@ void Call::require_own(std::optional<store::Id> trainee_id) const {
     throw ApiError(ErrorCode::kForbidden, "", "a trainee sees only its own data");
 }
 
+store::AuditEntry Call::audit_entry(const std::string& target) const {
+  store::AuditEntry entry;
+  if (who_) {
+    entry.token_id = who_->token_id;
+    entry.role = auth::ToString(who_->role);
+  }
+  entry.action = route_name;
+  entry.target = target;
+  entry.status = 200;
+  return entry;
+}
+
 void Call::reply(int status, const nlohmann::json& body) {
   res.status = status;
   res.set_content(body.dump(), "application/json");
@@ -108,13 +120,10 @@ void Router::handle(const Route& route, const httplib::Request& req, httplib::Re
     std::vector<store::Id> ids;
     for (std::size_t i = 1; i < req.matches.size(); ++i) ids.push_back(std::stoll(req.matches[i].str()));
     Call call(req, res, who, std::move(ids), options_.max_json_bytes);
+    call.route_name = route.method + " " + route.path;
     route.handler(call);
-    if (route.write() && res.status >= 200 && res.status < 300) {
-      store::AuditEntry entry;
-      entry.token_id = who ? std::optional<store::Id>(who->token_id) : std::nullopt;
-      entry.role = who ? auth::ToString(who->role) : "";
-      entry.action = route.method + " " + route.path;
-      entry.target = call.audit_target.empty() ? req.path : call.audit_target;
+    if (route.write() && !route.self_audited && res.status >= 200 && res.status < 300) {
+      store::AuditEntry entry = call.audit_entry(call.audit_target.empty() ? req.path : call.audit_target);
       entry.status = res.status;
       store_.append_audit(entry);
     }

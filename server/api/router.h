@@ -47,6 +47,9 @@ class Call {
 
   void reply(int status, const nlohmann::json& body);
   std::string audit_target;  // set by write handlers, e.g. "session/12"
+  // The audit entry of this request as the router would write it (status 200, target as given).
+  store::AuditEntry audit_entry(const std::string& target) const;
+  std::string route_name;  // "POST /api/v1/sessions/{id}/samples"
 
  private:
   std::optional<auth::Principal> who_;
@@ -59,6 +62,8 @@ struct Route {
   std::string path;    // OpenAPI template; {name} segments are positive integer ids
   std::optional<auth::Roles> roles;  // nothing: public (no token needed)
   std::function<void(Call&)> handler;
+  // The handler writes Call::audit_entry() itself, in the transaction of its write (ingest).
+  bool self_audited = false;
   bool write() const { return method != "GET"; }
 };
 

@@ -4,6 +4,7 @@
 
 #include "server/api/json_fields.h"
 #include "server/api/json_views.h"
+#include "server/api/result_cache.h"
 #include "server/api/routes.h"
 #include "server/ingest/batch_parser.h"
 
@@ -41,6 +42,38 @@ store::SessionResult StoredResult(const store::Session& s, store::Store& store) 
   return *r;
 }
 
+// The stopped session's cached result bodies, or kNotFound / kNotReady / kForbidden.
+std::shared_ptr<const CachedResult> Cached(Call& c, store::Store& store, ResultCache& cache) {
+  auto cached = cache.get(c.id(), [&]() -> std::optional<CachedResult> {
+    const auto s = store.get_session(c.id());
+    if (!s || s->state != store::SessionState::kStopped) return std::nullopt;
+    const auto r = store.get_result(s->id);
+    if (!r) return std::nullopt;
+    CachedResult out;
+    out.trainee_id = s->trainee_id;
+    out.metrics_body = nlohmann::json{{"session", s->id}, {"metrics", ParseStored(r->metrics_json)},
+                                      {"computed_at", r->computed_at}}.dump();
+    out.score_body = nlohmann::json{{"session", s->id},
+                                    {"score", r->score ? nlohmann::json(*r->score) : nlohmann::json(nullptr)},
+                                    {"detail", ParseStored(r->score_json)},
+                                    {"computed_at", r->computed_at}}.dump();
+    out.timeline_body = nlohmann::json{{"session", s->id}, {"live", false}, {"timeline", ParseStored(r->timeline_json)},
+                                       {"status", nullptr}}.dump();
+    return out;
+  });
+  if (!cached) {
+    StoredResult(Visible(c, store), store);  // throws the right error
+    throw ApiError(ErrorCode::kNotReady);
+  }
+  c.require_own(cached->trainee_id);
+  return cached;
+}
+
+void ReplyText(Call& c, const std::string& body) {
+  c.res.status = 200;
+  c.res.set_content(body, "application/json");
+}
+
 nlohmann::json EventsJson(store::Store& store, store::Id id) {
   nlohmann::json events = nlohmann::json::array(), alerts = nlohmann::json::array();
   for (const auto& e : store.list_events(id)) events.push_back(ToJson(e));
@@ -61,6 +94,10 @@ nlohmann::json TimelineJson(const store::Session& s, ServiceContext& ctx) {
           {"status", ctx.pipeline.live_status(s.id)}};
 }
 
+std::string Target(store::Id session, const std::string& port, std::int64_t seq) {
+  return "session/" + std::to_string(session) + "/" + port + "/" + std::to_string(seq);
+}
+
 nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 }  // namespace
@@ -68,6 +105,7 @@ nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : 
 void AddSessionRoutes(std::vector<Route>& routes, ServiceContext& ctx) {
   store::Store& store = ctx.store;
   ingest::IngestPipeline& pipeline = ctx.pipeline;
+  auto cache = std::make_shared<ResultCache>();
 
   routes.push_back({"POST", "/api/v1/sessions", kOrganisers, [&store](Call& c) {
                       const auto body = c.body();
@@ -146,7 +184,8 @@ void AddSessionRoutes(std::vector<Route>& routes, ServiceContext& ctx) {
   routes.push_back({"POST", "/api/v1/sessions/{id}/samples", kIngest, [&store, &pipeline, &ctx](Call& c) {
                       if (ctx.shutting_down()) throw ApiError(ErrorCode::kUnavailable);
                       const auto body = c.body();
-                      const auto batch = ingest::ParseIngestBatch(body, c.id());
+                      auto batch = ingest::ParseIngestBatch(body, c.req.body, c.id());
+                      batch.audit = c.audit_entry(Target(c.id(), batch.port, batch.seq));
                       if (!store.get_session(c.id()))
                         throw ApiError(ErrorCode::kNotFound, "id", "session " + std::to_string(c.id()));
                       switch (pipeline.ingest(batch)) {
@@ -158,26 +197,17 @@ void AddSessionRoutes(std::vector<Route>& routes, ServiceContext& ctx) {
                         case store::BatchOutcome::kNotRunning:
                           throw ApiError(ErrorCode::kBadState, "", "the session is not running");
                       }
-                      c.audit_target = "session/" + std::to_string(c.id()) + "/" + batch.port + "/" +
-                                       std::to_string(batch.seq);
                       c.reply(200, {{"committed", true},
                                     {"port", batch.port},
                                     {"seq", batch.seq},
                                     {"poses", batch.poses.size()},
                                     {"samples", batch.samples.size()}});
-                    }});
-  routes.push_back({"GET", "/api/v1/sessions/{id}/metrics", kViewers, [&store](Call& c) {
-                      const auto r = StoredResult(Visible(c, store), store);
-                      c.reply(200, {{"session", c.id()}, {"metrics", ParseStored(r.metrics_json)},
-                                    {"computed_at", r.computed_at}});
-                    }});
-  routes.push_back({"GET", "/api/v1/sessions/{id}/score", kViewers, [&store](Call& c) {
-                      const auto r = StoredResult(Visible(c, store), store);
-                      c.reply(200, {{"session", c.id()},
-                                    {"score", r.score ? nlohmann::json(*r.score) : nlohmann::json(nullptr)},
-                                    {"detail", ParseStored(r.score_json)},
-                                    {"computed_at", r.computed_at}});
-                    }});
+                    },
+                    /*self_audited=*/true});
+  routes.push_back({"GET", "/api/v1/sessions/{id}/metrics", kViewers,
+                    [&store, cache](Call& c) { ReplyText(c, Cached(c, store, *cache)->metrics_body); }});
+  routes.push_back({"GET", "/api/v1/sessions/{id}/score", kViewers,
+                    [&store, cache](Call& c) { ReplyText(c, Cached(c, store, *cache)->score_body); }});
   routes.push_back({"GET", "/api/v1/sessions/{id}/trajectory", kViewers, [&store](Call& c) {
                       const auto s = Visible(c, store);
                       const auto port = c.query("port");
@@ -204,8 +234,11 @@ void AddSessionRoutes(std::vector<Route>& routes, ServiceContext& ctx) {
                     }});
   routes.push_back({"GET", "/api/v1/sessions/{id}/events", kViewers,
                     [&store](Call& c) { c.reply(200, EventsJson(store, Visible(c, store).id)); }});
-  routes.push_back({"GET", "/api/v1/sessions/{id}/timeline", kViewers,
-                    [&store, &ctx](Call& c) { c.reply(200, TimelineJson(Visible(c, store), ctx)); }});
+  routes.push_back({"GET", "/api/v1/sessions/{id}/timeline", kViewers, [&store, &ctx, cache](Call& c) {
+                      const auto s = Visible(c, store);
+                      if (s.state == store::SessionState::kStopped) ReplyText(c, Cached(c, store, *cache)->timeline_body);
+                      else c.reply(200, TimelineJson(s, ctx));
+                    }});
   routes.push_back({"GET", "/api/v1/sessions/{id}/report", kViewers, [&store, &ctx](Call& c) {
                       const auto s = Visible(c, store);
                       const std::string format = c.query("format").value_or("json");

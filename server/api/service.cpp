@@ -67,6 +67,8 @@ void Service::start() {
   http_->set_payload_max_length(config_.max_upload_bytes);
   http_->set_keep_alive_timeout(config_.keep_alive_s);
   http_->set_keep_alive_max_count(100000);
+  // Small JSON replies must not wait for the peer's delayed ACK (Nagle): that alone costs ~40 ms a reply.
+  http_->set_tcp_nodelay(true);
   router_->mount(*http_);
   if (address.port == 0) {
     port_ = http_->bind_to_any_port(address.host.c_str());

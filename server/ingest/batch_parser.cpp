@@ -45,7 +45,8 @@ bool IsValidInstrumentCode(const std::string& code) {
   return a >= 0 && b >= 0 && a <= b;
 }
 
-store::IngestBatch ParseIngestBatch(const nlohmann::json& body, store::Id session_id, const BatchLimits& limits) {
+store::IngestBatch ParseIngestBatch(const nlohmann::json& body, std::string_view raw_body, store::Id session_id,
+                                    const BatchLimits& limits) {
   const Fields top(body, "", {"port", "seq", "poses", "samples"});
   store::IngestBatch batch;
   batch.session_id = session_id;
@@ -101,8 +102,7 @@ store::IngestBatch ParseIngestBatch(const nlohmann::json& body, store::Id sessio
       batch.samples.push_back(std::move(s));
     }
   }
-  // nlohmann objects keep keys sorted, so dump() is a canonical form of the content.
-  batch.body_sha256 = auth::Sha256Hex(body.dump());
+  batch.body_sha256 = auth::Sha256Hex(raw_body);
   return batch;
 }
 

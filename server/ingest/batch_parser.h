@@ -16,8 +16,11 @@ struct BatchLimits {
   double max_abs_mm = 100000.0;     // 100 m: anything farther is not in an operating room
 };
 
-// Throws api::ApiError naming the field. body is the parsed JSON document.
-store::IngestBatch ParseIngestBatch(const nlohmann::json& body, store::Id session_id, const BatchLimits& limits = {});
+// Throws api::ApiError naming the field. body is the parsed JSON document, raw_body its text: a replay
+// is a byte-identical resend (what a device does when an acknowledgement was lost), so the content hash
+// is of the raw text; hashing it costs a tenth of re-serialising the document.
+store::IngestBatch ParseIngestBatch(const nlohmann::json& body, std::string_view raw_body, store::Id session_id,
+                                    const BatchLimits& limits = {});
 
 // True when code is "" or "c0+c1" with palette colours in palette order (half 0 the lower index).
 bool IsValidInstrumentCode(const std::string& code);

@@ -67,6 +67,15 @@ struct SessionFilter {
   int limit = 50;
 };
 
+struct AuditEntry {
+  Id id = 0;
+  std::string at;
+  std::optional<Id> token_id;
+  std::string role, action, target;
+  int status = 0;
+  std::string detail_json = "{}";
+};
+
 // room_from_camera of one port at one time (DESIGN.md's batch "poses").
 struct TrocarPose {
   std::int64_t t_us = 0;
@@ -83,6 +92,9 @@ struct IngestBatch {
   std::string body_sha256;  // of the canonical batch content, to tell a replay from a conflict
   std::vector<TrocarPose> poses;
   std::vector<analytics::InstrumentSample> samples;
+  // Written in the same transaction when the batch commits, so that an acknowledged batch and its
+  // audit entry are durable together (and a replay audits nothing).
+  std::optional<AuditEntry> audit;
 };
 
 enum class BatchOutcome {
@@ -129,14 +141,6 @@ struct TokenRecord {
   std::optional<std::string> revoked_at;
 };
 
-struct AuditEntry {
-  Id id = 0;
-  std::string at;
-  std::optional<Id> token_id;
-  std::string role, action, target;
-  int status = 0;
-  std::string detail_json = "{}";
-};
 
 struct Job {
   Id id = 0;

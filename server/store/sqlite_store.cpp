@@ -124,6 +124,12 @@ BatchOutcome ApplyBatch(Db& db, const IngestBatch& b) {
                 s.tip_in_room_mm.y(), s.tip_in_room_mm.z(), s.confidence)
         .run();
   }
+  if (b.audit) {
+    const AuditEntry& a = *b.audit;
+    db.prepare("INSERT INTO audit_log (at, token_id, role, action, target, status, detail_json) VALUES (?, ?, ?, ?, ?, ?, ?)")
+        .bind(NowIso8601(), a.token_id, a.role, a.action, a.target, a.status, a.detail_json)
+        .run();
+  }
   return BatchOutcome::kCommitted;
 }
 

@@ -56,6 +56,7 @@ class TestService {
   httplib::Client client() const {
     httplib::Client c("127.0.0.1", service_->port());
     c.set_read_timeout(10, 0);
+    c.set_tcp_nodelay(true);
     return c;
   }
 
