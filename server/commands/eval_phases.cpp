@@ -1,0 +1,71 @@
+// smart-trocar eval phases --data DIR [--lengths FILE]: leave-one-procedure-out evaluation of the
+// remaining-time prediction on annotated phase tables (Cholec80 CSV, POEM ANVIL). For each procedure, a
+// model is learned from all the others (all their annotations), each of the procedure's annotations is
+// replayed second by second with its phase changes as the observed events, and the absolute errors of the
+// predicted remaining time are pooled over every replayed second; the baseline is the training mean total
+// duration minus elapsed, floored at zero.
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "analytics/timeline/phase_evaluation.h"
+#include "server/cli/args.h"
+#include "server/cli/registry.h"
+#include "server/io/phase_table.h"
+#include "server/io/procedure_model_io.h"
+
+namespace {
+
+using nlohmann::json;
+namespace an = st::analytics;
+
+int EvalPhases(const std::vector<std::string>& argv) {
+  st::cli::Args args("smart-trocar eval phases --data DIR [--lengths FILE] [--save-model FILE]",
+                     "Leave-one-procedure-out remaining-time evaluation on annotated phase tables; prints JSON.");
+  args.option("data", "DIR", "folder of phase tables (*.csv) and/or ANVIL files (*.anvil)", std::nullopt, true)
+      .option("lengths", "FILE", "video lengths CSV (ID, video_len in frames at 25 fps): the procedure ends at the video end")
+      .option("overrun-percentile", "P", "phase overrun percentile", "90")
+      .option("finish-lead", "S", "about-to-finish lead, seconds", "900")
+      .option("save-model", "FILE", "also write the model learned from every procedure to FILE");
+  args.parse(argv);
+  std::map<std::string, double> lengths;
+  if (const auto f = args.get_optional("lengths")) lengths = st::server::ReadVideoLengths(*f);
+  const auto procs = st::server::LoadPhaseData(args.get("data"), args.has("lengths") ? &lengths : nullptr);
+  an::ReplayOptions options;
+  options.anomalies.overrun_percentile = args.get_double("overrun-percentile");
+  options.anomalies.finish_lead_s = args.get_double("finish-lead");
+  const an::LeaveOneOutResult r = an::EvaluateLeaveOneOut(procs, options);
+  json starts = json::array();
+  for (const auto& s : r.phase_starts)
+    starts.push_back({{"phase", s.phase}, {"count", s.count}, {"mae_s", s.mae_s}, {"mean_error_s", s.mean_error_s},
+                      {"baseline_mae_s", s.baseline_mae_s}});
+  json per_procedure = json::array();
+  for (const auto& p : r.per_procedure)
+    per_procedure.push_back({{"id", p.id}, {"annotations", p.annotations}, {"duration_s", p.duration_s},
+                             {"mae_s", p.mae_s}, {"baseline_mae_s", p.baseline_mae_s}});
+  json out;
+  out["data"] = args.get("data");
+  out["procedures"] = r.procedures;
+  out["annotations"] = r.annotations;
+  out["seconds"] = r.seconds;
+  out["mae_s"] = r.mae_s;
+  out["baseline_mae_s"] = r.baseline_mae_s;
+  out["ratio"] = r.ratio;
+  out["phase_start_errors"] = starts;
+  out["anomalies"] = r.alert_counts;
+  out["per_procedure"] = per_procedure;
+  out["procedure_span"] = args.has("lengths")
+                              ? "first phase start to the video end (--lengths)"
+                              : "first phase start to the end of the last annotated phase";
+  std::cout << out.dump(2) << "\n";
+  if (const auto f = args.get_optional("save-model")) {
+    auto all = an::LearnProcedureModel(procs, "learned");
+    st::server::WriteProcedureModel(all, *f);
+  }
+  return 0;
+}
+
+const st::cli::RegisterCommand kEvalPhases("eval", "phases", "leave-one-out remaining-time error on phase tables",
+                                           EvalPhases);
+
+}  // namespace
