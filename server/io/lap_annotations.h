@@ -1,0 +1,53 @@
+// The instrument annotation XML of the laparoscopic sequence of Sznitman et al. (MICCAI 2012), as in
+// ../shared/data/lap-tool-tracking/train.xml:
+//   <tagDocument><numberOfFrames>N</numberOfFrames>
+//     <frame><PositionIndex> 1175 </PositionIndex><tool> row col scale angle </tool>...</frame> ...
+// row, col: image row (y) and column (x) of the instrument head, pixels; scale: head size, pixels;
+// angle: shaft direction in radians, atan2(dy, dx) in image axes (y down) of the direction from the
+// head towards the handle (checked against the images; only meaningful modulo pi for a shaft).
+// Thread-safety: free functions; safe from any thread.
+#pragma once
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace st::server {
+
+struct LapToolAnnotation {
+  double row = 0, col = 0;   // head, pixels
+  double scale_px = 0;
+  double angle_rad = 0;
+};
+
+// Frame index (the file name's number) -> the instruments annotated in that frame.
+using LapAnnotations = std::map<long long, std::vector<LapToolAnnotation>>;
+
+// Throws std::invalid_argument naming the source and what is malformed (unclosed element, missing
+// PositionIndex, a <tool> without four numbers, a duplicate frame, no frames at all).
+LapAnnotations ParseLapAnnotations(const std::string& xml, const std::string& source);
+LapAnnotations ReadLapAnnotations(const std::filesystem::path& path);
+
+// One estimated instrument head of a frame: position and shaft direction (any sign).
+struct LapEstimate {
+  double x = 0, y = 0;        // pixels
+  double dir_x = 1, dir_y = 0;
+};
+
+// The figures of `smart-trocar eval lap-tracking`. Each annotated instrument of a scored frame is matched
+// to the nearest estimated head of that frame; an instrument without any estimate is a miss at every
+// threshold and counts as an infinite error in the median. mean_px and the angle error (shaft
+// directions modulo pi) are over matched instruments only.
+struct LapScore {
+  int frames = 0, annotations = 0, matched = 0;
+  std::vector<std::pair<int, double>> within_px;  // (threshold px, share of annotations)
+  double mean_px = 0, median_px = 0, angle_median_deg = 0;
+  std::vector<double> errors_px;                 // per annotation, +inf for a miss
+};
+
+// estimates: per scored frame, its estimates. Frames absent from `annotations` count in `frames` only.
+LapScore ScoreLapTracking(const LapAnnotations& annotations,
+                          const std::map<long long, std::vector<LapEstimate>>& estimates,
+                          const std::vector<int>& thresholds_px);
+
+}  // namespace st::server

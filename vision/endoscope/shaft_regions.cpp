@@ -1,0 +1,242 @@
+#include "vision/endoscope/shaft_regions.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+namespace st::vision {
+
+std::string ShaftRegionOptions::Check() const {
+  if (!(min_length_fraction > 0 && min_length_fraction < 1)) return "min_length_fraction must be in (0, 1)";
+  if (!(min_width_fraction >= 0 && min_width_fraction < 1)) return "min_width_fraction must be in [0, 1)";
+  if (!(min_aspect >= 1)) return "min_aspect must be at least 1";
+  if (!(split_distance_fraction >= 0 && split_distance_fraction < 0.2)) return "split_distance_fraction must be in [0, 0.2)";
+  if (!(margin_grey_level >= 0 && margin_grey_level < 255)) return "margin_grey_level must be in [0, 255)";
+  if (!(margin_grey_std >= 0)) return "margin_grey_std must not be negative";
+  if (split_levels.empty()) return "split_levels must not be empty";
+  for (double l : split_levels) {
+    if (!(l > 0)) return "split_levels must be positive";
+  }
+  if (!(max_entry_distance_fraction > 0)) return "max_entry_distance_fraction must be positive";
+  if (!(min_fill >= 0 && min_fill <= 1)) return "min_fill must be in [0, 1]";
+  if (!(max_tool_fraction > 0 && max_tool_fraction <= 1)) return "max_tool_fraction must be in (0, 1]";
+  return "";
+}
+
+cv::Mat ChromaImage(const cv::Mat& bgr) {
+  if (bgr.empty() || bgr.type() != CV_8UC3) throw std::invalid_argument("ChromaImage needs an 8-bit BGR image");
+  cv::Mat lab;
+  cv::cvtColor(bgr, lab, cv::COLOR_BGR2Lab);  // 8-bit: a and b offset by 128, unit scale
+  cv::Mat chroma(bgr.size(), CV_32F);
+  for (int y = 0; y < lab.rows; ++y) {
+    const cv::Vec3b* p = lab.ptr<cv::Vec3b>(y);
+    float* c = chroma.ptr<float>(y);
+    for (int x = 0; x < lab.cols; ++x) {
+      const float a = static_cast<float>(p[x][1]) - 128.f, b = static_cast<float>(p[x][2]) - 128.f;
+      c[x] = std::sqrt(a * a + b * b);
+    }
+  }
+  return chroma;
+}
+
+namespace {
+
+bool IsMargin(const cv::Mat& line, const ShaftRegionOptions& o) {
+  cv::Scalar mean, std;
+  cv::meanStdDev(line, mean, std);
+  return mean[0] < o.margin_grey_level && std[0] < o.margin_grey_std;
+}
+
+// Otsu's threshold over bins [0, end) of a histogram: the bin t maximising the between-class variance of
+// [0, t] and (t, end).
+int OtsuOfHistogram(const std::vector<double>& hist, int end) {
+  double total = 0, sum = 0;
+  for (int i = 0; i < end; ++i) {
+    total += hist[static_cast<size_t>(i)];
+    sum += i * hist[static_cast<size_t>(i)];
+  }
+  double w0 = 0, sum0 = 0, best = -1;
+  int best_t = 0;
+  for (int t = 0; t < end - 1; ++t) {
+    w0 += hist[static_cast<size_t>(t)];
+    sum0 += t * hist[static_cast<size_t>(t)];
+    const double w1 = total - w0;
+    if (w0 <= 0 || w1 <= 0) continue;
+    const double m0 = sum0 / w0, m1 = (sum - sum0) / w1;
+    const double between = w0 * w1 * (m0 - m1) * (m0 - m1);
+    if (between > best) {
+      best = between;
+      best_t = t;
+    }
+  }
+  return best_t;
+}
+
+// Boxes of the shaft-like cores of one mask (see the header), appended to regions unless already there.
+// mask and grey may be a window of the image at origin; image_size is the whole image's.
+void AddShaftBoxes(const cv::Mat& mask, const cv::Mat& grey, cv::Point origin, cv::Size image_size, const cv::Rect& view,
+                   const ShaftRegionOptions& options, std::vector<ShaftRegion>& regions) {
+  const cv::Rect fov(view.x - origin.x, view.y - origin.y, view.width, view.height);
+  // Distance transform, then keep the cores farther than split_distance from the background, then a
+  // cross erosion: thin bridges between a shaft and a shadow or another tool disappear. Each level splits
+  // harder; a box found at several levels is kept once (the shallowest level, the least thinned).
+  cv::Mat dist;
+  cv::distanceTransform(mask, dist, cv::DIST_L2, 3);
+  const double diagonal = std::hypot(image_size.width, image_size.height);
+  const cv::Mat cross = cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3));
+  for (const double level : options.split_levels) {
+    const double split_px = level * options.split_distance_fraction * image_size.width;
+    cv::Mat cores = dist > split_px;
+    cv::erode(cores, cores, cross);
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(cores, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    for (const auto& contour : contours) {
+      if (contour.size() < 5) continue;
+      cv::RotatedRect box = cv::minAreaRect(contour);
+      // The core is split_px thinner on each side than the region; give it back.
+      box.size.width += static_cast<float>(2 * split_px);
+      box.size.height += static_cast<float>(2 * split_px);
+      const double length = std::max(box.size.width, box.size.height);
+      const double width = std::min(box.size.width, box.size.height);
+      if (length < options.min_length_fraction * diagonal) continue;
+      if (width < options.min_width_fraction * image_size.width) continue;
+      if (length < options.min_aspect * width) continue;
+      // Entry: one end of the box near the border of the view.
+      const double a = (box.size.width >= box.size.height ? box.angle : box.angle + 90.0) * CV_PI / 180.0;
+      const cv::Point2f half(static_cast<float>(0.5 * length * std::cos(a)), static_cast<float>(0.5 * length * std::sin(a)));
+      auto to_border = [&](const cv::Point2f& p) {
+        return std::min({p.x - fov.x, fov.x + fov.width - 1 - p.x, p.y - fov.y, fov.y + fov.height - 1 - p.y});
+      };
+      const double entry = std::min(to_border(box.center + half), to_border(box.center - half));
+      const double reach = std::max(to_border(box.center + half), to_border(box.center - half));
+      if (entry > options.max_entry_distance_fraction * diagonal) continue;
+      // The other end reaches into the view: a band along the rim of the view is not a shaft.
+      if (reach < width) continue;
+      const cv::Rect window = box.boundingRect() & cv::Rect(0, 0, mask.cols, mask.rows);
+      if (window.area() == 0) continue;
+      cv::Mat box_mask = cv::Mat::zeros(window.size(), CV_8U);
+      cv::Point2f corners[4];
+      box.points(corners);
+      std::vector<cv::Point> poly;
+      for (const auto& q : corners) poly.emplace_back(cvRound(q.x) - window.x, cvRound(q.y) - window.y);
+      cv::fillConvexPoly(box_mask, poly, 255);
+      const double box_px = cv::countNonZero(box_mask);
+      cv::bitwise_and(box_mask, mask(window), box_mask);
+      if (box_px <= 0 || cv::countNonZero(box_mask) < options.min_fill * box_px) continue;
+      // Speculars: near-saturated pixels are grey because the sensor clipped, not because the object is.
+      if (cv::mean(grey(window), box_mask)[0] > options.specular_grey_level) continue;
+      box.center += cv::Point2f(static_cast<float>(origin.x), static_cast<float>(origin.y));
+      bool seen = false;
+      for (const ShaftRegion& r : regions) {
+        const double da = std::abs(std::remainder(r.box.angle - box.angle, 90.0));
+        if (cv::norm(r.box.center - box.center) < 0.5 * width && da < 10.0) seen = true;
+      }
+      if (!seen) regions.push_back({box, cv::contourArea(contour)});
+    }
+  }
+}
+
+// A large region mixing a dark shaft with a shadow or the dark rim of the view: its own chroma
+// histogram separates them (the shaft is the greyer part), so Otsu again inside it, recursively.
+void SplitLocally(const cv::Mat& mask, const cv::Mat& chroma8, const cv::Mat& grey, const cv::Rect& fov, int t,
+                  const ShaftRegionOptions& options, int depth, std::vector<ShaftRegion>& regions) {
+  if (depth <= 0) return;
+  std::vector<std::vector<cv::Point>> components;
+  cv::findContours(mask.clone(), components, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  for (size_t i = 0; i < components.size(); ++i) {
+    if (cv::contourArea(components[i]) < options.local_split_area_fraction * fov.area()) continue;
+    const cv::Rect bounds = cv::boundingRect(components[i]);
+    cv::Mat region = cv::Mat::zeros(bounds.size(), CV_8U);
+    cv::drawContours(region, components, static_cast<int>(i), 255, cv::FILLED, cv::LINE_8, cv::noArray(), 0,
+                     cv::Point(-bounds.x, -bounds.y));
+    cv::bitwise_and(region, mask(bounds), region);
+    const cv::Mat chroma_w = chroma8(bounds), grey_w = grey(bounds);
+    std::vector<double> local(256, 0.0), local_grey(256, 0.0);
+    for (int y = 0; y < bounds.height; ++y) {
+      const uchar* m = region.ptr<uchar>(y);
+      const uchar* p = chroma_w.ptr<uchar>(y);
+      const uchar* g = grey_w.ptr<uchar>(y);
+      for (int x = 0; x < bounds.width; ++x) {
+        if (m[x]) {
+          local[p[x]] += 1.0;
+          local_grey[g[x]] += 1.0;
+        }
+      }
+    }
+    // Dark shafts (black plastic) merge with shadows whose chroma is also low for want of light; the
+    // shadow is still lighter than the black shaft, so the region's darker Otsu class is a candidate too.
+    const int gt = OtsuOfHistogram(local_grey, 256);
+    if (gt > 0) {
+      cv::Mat dark = grey_w <= gt;
+      cv::bitwise_and(dark, region, dark);
+      AddShaftBoxes(dark, grey_w, bounds.tl(), mask.size(), fov, options, regions);
+    }
+    const int lt = OtsuOfHistogram(local, t + 1);
+    if (lt <= 0 || lt >= t) continue;
+    cv::Mat sub = cv::Mat::zeros(mask.size(), CV_8U);
+    cv::Mat sub_w = sub(bounds);
+    cv::bitwise_and(chroma_w <= lt, region, sub_w);
+    AddShaftBoxes(sub_w, grey_w, bounds.tl(), mask.size(), fov, options, regions);
+    SplitLocally(sub, chroma8, grey, fov, lt, options, depth - 1, regions);
+  }
+}
+
+}  // namespace
+
+cv::Rect FieldOfView(const cv::Mat& grey, const ShaftRegionOptions& o) {
+  int x0 = 0, x1 = grey.cols, y0 = 0, y1 = grey.rows;
+  // At most a quarter from each side: a dark scene is not a margin.
+  while (x0 < grey.cols / 4 && IsMargin(grey.col(x0), o)) ++x0;
+  while (x1 > grey.cols * 3 / 4 && IsMargin(grey.col(x1 - 1), o)) --x1;
+  while (y0 < grey.rows / 4 && IsMargin(grey.row(y0), o)) ++y0;
+  while (y1 > grey.rows * 3 / 4 && IsMargin(grey.row(y1 - 1), o)) --y1;
+  // The compressed edge of a margin is a pixel of blend.
+  if (x0 > 0) ++x0;
+  if (x1 < grey.cols) --x1;
+  if (y0 > 0) ++y0;
+  if (y1 < grey.rows) --y1;
+  return cv::Rect(x0, y0, x1 - x0, y1 - y0);
+}
+
+ShaftRegionResult ExtractShaftRegions(const cv::Mat& bgr, const ShaftRegionOptions& options) {
+  if (const std::string err = options.Check(); !err.empty()) throw std::invalid_argument("ShaftRegionOptions: " + err);
+  ShaftRegionResult out;
+  out.chroma = ChromaImage(bgr);
+  cv::Mat grey;
+  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  out.field_of_view = FieldOfView(grey, options);
+  const cv::Rect fov = out.field_of_view;
+
+  // Otsu inside the field of view on an 8-bit chroma (x2 keeps the resolution: chroma rarely exceeds 127).
+  cv::Mat chroma8;
+  out.chroma.convertTo(chroma8, CV_8U, 2.0);
+  std::vector<double> hist(256, 0.0);
+  for (int y = fov.y; y < fov.y + fov.height; ++y) {
+    const uchar* p = chroma8.ptr<uchar>(y);
+    for (int x = fov.x; x < fov.x + fov.width; ++x) hist[p[x]] += 1.0;
+  }
+  const double total = static_cast<double>(fov.area());
+  int end = 256, t = 0;
+  for (out.otsu_rounds = 1; out.otsu_rounds <= 3; ++out.otsu_rounds) {
+    t = OtsuOfHistogram(hist, end);
+    double below = 0;
+    for (int i = 0; i <= t; ++i) below += hist[static_cast<size_t>(i)];
+    if (below <= options.max_tool_fraction * total || out.otsu_rounds == 3) break;
+    end = t + 1;
+  }
+  out.otsu_chroma = t / 2.0;
+  cv::Mat inside;
+  cv::threshold(chroma8(fov), inside, t, 255, cv::THRESH_BINARY_INV);
+  out.tool_mask = cv::Mat::zeros(bgr.size(), CV_8U);
+  inside.copyTo(out.tool_mask(fov));
+
+  AddShaftBoxes(out.tool_mask, grey, cv::Point(0, 0), bgr.size(), fov, options, out.regions);
+  SplitLocally(out.tool_mask, chroma8, grey, fov, t, options, options.local_split_depth, out.regions);
+  std::sort(out.regions.begin(), out.regions.end(),
+            [](const ShaftRegion& a, const ShaftRegion& b) { return a.area_px > b.area_px; });
+  return out;
+}
+
+}  // namespace st::vision
