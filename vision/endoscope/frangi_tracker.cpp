@@ -29,6 +29,7 @@ std::string FrangiTrackerOptions::Check() const {
   if (!(region_width_px >= 32)) return "region_width_px must be at least 32";
   if (!(frangi_width_px >= 32 && frangi_width_px <= region_width_px)) return "frangi_width_px must be in [32, region_width_px]";
   if (max_instruments < 1) return "max_instruments must be at least 1";
+  if (auto e = refine.Check(); !e.empty()) return "refine: " + e;
   if (max_misses < 0) return "max_misses must not be negative";
   if (!(max_turn_deg > 0)) return "max_turn_deg must be positive";
   if (!(max_jump_fraction > 0)) return "max_jump_fraction must be positive";
@@ -126,6 +127,9 @@ std::vector<ShaftFit> FrangiTracker::detect(const cv::Mat& bgr) const {
       }
     }
     if (!duplicate) kept.push_back(f);
+  }
+  if (options_.refine_borders) {
+    for (ShaftFit& f : kept) RefineBorders(bgr, ff, options_.refine, f.track);
   }
   if (options_.camera) {
     for (ShaftFit& f : kept) AddShaftPose3d(*options_.camera, options_.shaft_radius_mm, f.track);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "vision/camera/camera_model.h"
+#include "vision/endoscope/border_refine.h"
 #include "vision/endoscope/frangi.h"
 #include "vision/endoscope/hough_shafts.h"
 #include "vision/endoscope/instrument_track.h"
@@ -35,6 +36,9 @@ struct FrangiTrackerOptions {
   bool line_pair_boxes = true;
   HoughShaftOptions line_pairs;
   int max_line_pair_boxes = 6;
+  // Sub-pixel borders on the full image (border_refine.h); needed for 3D, where depth follows width.
+  bool refine_borders = true;
+  BorderRefineOptions refine;
   // Most instruments reported per frame (a laparoscopic scene rarely shows more than three).
   int max_instruments = 3;
   // Frames a track may go unmatched before it is dropped and the instrument searched from scratch.

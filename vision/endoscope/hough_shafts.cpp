@@ -17,6 +17,7 @@ struct Segment {
   double length() const { return (b - a).norm(); }
 };
 
+
 }  // namespace
 
 std::string HoughShaftOptions::Check() const {
@@ -71,16 +72,32 @@ cv::Mat AdaptiveEdges(const cv::Mat& image, const HoughShaftOptions& o) {
   return edges;
 }
 
-std::vector<ShaftPair> DetectShaftPairs(const cv::Mat& image, const HoughShaftOptions& o,
-                                        const std::optional<Eigen::Vector2d>& prior_px) {
+std::vector<EdgeSegment> DetectEdgeSegments(const cv::Mat& image, const HoughShaftOptions& o) {
   if (const std::string err = o.Check(); !err.empty()) throw std::invalid_argument("HoughShaftOptions: " + err);
   const cv::Mat edges = AdaptiveEdges(image, o);
   const double diagonal = std::hypot(image.cols, image.rows);
   std::vector<cv::Vec4i> raw;
   cv::HoughLinesP(edges, raw, 1.0, kPi / 180.0, std::max(10, static_cast<int>(o.votes_fraction * diagonal)),
                   o.min_segment_fraction * diagonal, o.max_gap_fraction * diagonal);
-  std::vector<Segment> segments;
+  std::vector<EdgeSegment> segments;
   for (const auto& l : raw) segments.push_back({Eigen::Vector2d(l[0], l[1]), Eigen::Vector2d(l[2], l[3])});
+  return segments;
+}
+
+std::vector<ShaftPair> DetectShaftPairs(const cv::Mat& image, const HoughShaftOptions& o,
+                                        const std::optional<Eigen::Vector2d>& prior_px) {
+  return PairSegments(DetectEdgeSegments(image, o), image.size(), o, prior_px);
+}
+
+std::vector<ShaftPair> PairSegments(const std::vector<EdgeSegment>& edge_segments, cv::Size size,
+                                    const HoughShaftOptions& o, const std::optional<Eigen::Vector2d>& prior_px) {
+  if (const std::string err = o.Check(); !err.empty()) throw std::invalid_argument("HoughShaftOptions: " + err);
+  struct Image {
+    int cols, rows;
+  } image{size.width, size.height};
+  const double diagonal = std::hypot(image.cols, image.rows);
+  std::vector<Segment> segments;
+  for (const auto& s : edge_segments) segments.push_back({s.a, s.b});
   const Eigen::Vector2d centre(0.5 * (image.cols - 1), 0.5 * (image.rows - 1));
   const Eigen::Vector2d prior = prior_px.value_or(centre);
   const double cos_max = std::cos(o.max_pair_angle_deg * kPi / 180.0);

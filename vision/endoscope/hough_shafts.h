@@ -60,8 +60,19 @@ struct ShaftPair {
 // The edge map of the paper's front end (CV_8U, 255 at edges) of a BGR or grey 8-bit image.
 cv::Mat AdaptiveEdges(const cv::Mat& image, const HoughShaftOptions& options);
 
-// Pairs in decreasing length (the paper keeps the longest). prior_px: the tip of the last frame, when
-// tracking. Throws std::invalid_argument for an empty image or bad options.
+// The probabilistic Hough segments of the adaptive edge map, endpoints in pixels.
+struct EdgeSegment {
+  Eigen::Vector2d a, b;
+};
+std::vector<EdgeSegment> DetectEdgeSegments(const cv::Mat& image, const HoughShaftOptions& options);
+
+// Pairs of segments in decreasing length (the paper keeps the longest). prior_px: the tip of the last
+// frame, when tracking. image_size: of the image the segments come from.
+std::vector<ShaftPair> PairSegments(const std::vector<EdgeSegment>& segments, cv::Size image_size,
+                                    const HoughShaftOptions& options,
+                                    const std::optional<Eigen::Vector2d>& prior_px = std::nullopt);
+
+// DetectEdgeSegments then PairSegments. Throws std::invalid_argument for an empty image or bad options.
 std::vector<ShaftPair> DetectShaftPairs(const cv::Mat& image, const HoughShaftOptions& options,
                                         const std::optional<Eigen::Vector2d>& prior_px = std::nullopt);
 

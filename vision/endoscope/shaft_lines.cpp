@@ -198,9 +198,10 @@ std::optional<ShaftFit> FitShaftInBox(const cv::Mat& frangi, double s, const cv:
     double response = 0;
     for (double v = -band; v <= band; v += s) {
       const Eigen::Vector2d r = q + v * Eigen::Vector2d(-to_tip.y(), to_tip.x());
-      const int fx = static_cast<int>(std::lround((r.x() - offset) / s));
-      const int fy = static_cast<int>(std::lround((r.y() - offset) / s));
-      if (fx < 0 || fy < 0 || fx >= frangi.cols || fy >= frangi.rows) continue;
+      const double gx = (r.x() - offset) / s + 0.5, gy = (r.y() - offset) / s + 0.5;
+      if (gx < 0 || gy < 0) continue;
+      const int fx = static_cast<int>(gx), fy = static_cast<int>(gy);
+      if (fx >= frangi.cols || fy >= frangi.rows) continue;
       response = std::max(response, static_cast<double>(frangi.at<float>(fy, fx)));
     }
     if (response > best) {
@@ -212,12 +213,13 @@ std::optional<ShaftFit> FitShaftInBox(const cv::Mat& frangi, double s, const cv:
 
   // Low-chroma width profile along the axis, towards the tip, from the box centre.
   auto in_mask = [&](const Eigen::Vector2d& p) {
-    const int mx = static_cast<int>(std::lround((p.x() - 0.5 * (ms - 1.0)) / ms));
-    const int my = static_cast<int>(std::lround((p.y() - 0.5 * (ms - 1.0)) / ms));
+    const double fx = (p.x() - 0.5 * (ms - 1.0)) / ms + 0.5, fy = (p.y() - 0.5 * (ms - 1.0)) / ms + 0.5;
+    if (fx < 0 || fy < 0) return false;
+    const int mx = static_cast<int>(fx), my = static_cast<int>(fy);
     return mx >= 0 && my >= 0 && mx < mask.cols && my < mask.rows && mask.at<uchar>(my, mx) != 0;
   };
   const Eigen::Vector2d across(-to_tip.y(), to_tip.x());
-  const double step = 0.5 * ms;
+  const double step = ms;
   const double max_gap = o.max_gap_ratio * width;
   // Low-chroma width across the axis through q, within 0.75 border widths each side.
   auto mask_width = [&](const Eigen::Vector2d& q) {

@@ -1,0 +1,196 @@
+// smart-trocar track: per-frame tracking of a video or a folder of frames. This build has the endoscope
+// mode (markerless instruments in laparoscope video); the trocar mode (--poster, the ceiling poster and
+// disc markers) dispatches from here once it exists.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "server/cli/args.h"
+#include "server/cli/registry.h"
+#include "vision/endoscope/frangi_tracker.h"
+#include "vision/endoscope/stereo_tip_tracker.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kEndoColumns =
+    "frame,t_s,track_id,tip_x_px,tip_y_px,axis_dx,axis_dy,"
+    "border0_x_px,border0_y_px,border0_dx,border0_dy,border1_x_px,border1_y_px,border1_dx,border1_dy,confidence,"
+    "tip_x_mm,tip_y_mm,tip_z_mm,axis_dx_cam,axis_dy_cam,axis_dz_cam,right_tip_x_px,right_tip_y_px";
+
+// Frames of a video file or of a folder (image files in lexicographic order).
+class FrameSource {
+ public:
+  static std::unique_ptr<FrameSource> Open(const std::optional<std::string>& video, const std::optional<std::string>& frames) {
+    auto s = std::make_unique<FrameSource>();
+    if (video) {
+      if (!fs::exists(*video)) throw std::invalid_argument("no such video file: " + *video);
+      if (!s->capture_.open(*video)) throw std::invalid_argument("cannot open video " + *video);
+    } else {
+      if (!fs::is_directory(*frames)) throw std::invalid_argument("no such frames folder: " + *frames);
+      for (const auto& e : fs::directory_iterator(*frames)) {
+        std::string ext = e.path().extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+        if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff") {
+          s->files_.push_back(e.path());
+        }
+      }
+      std::sort(s->files_.begin(), s->files_.end());
+      if (s->files_.empty()) throw std::invalid_argument("no image files in " + *frames);
+    }
+    return s;
+  }
+  // False at the end.
+  bool next(cv::Mat& image) {
+    if (!files_.empty()) {
+      if (index_ >= files_.size()) return false;
+      const fs::path& f = files_[index_++];
+      image = cv::imread(f.string(), cv::IMREAD_COLOR);
+      if (image.empty()) throw std::invalid_argument("cannot read frame " + f.string());
+      return true;
+    }
+    return capture_.read(image) && !image.empty();
+  }
+
+ private:
+  cv::VideoCapture capture_;
+  std::vector<fs::path> files_;
+  size_t index_ = 0;
+};
+
+std::string Num(double v, int precision) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(precision) << v;
+  return s.str();
+}
+
+void WriteRow(std::ostream& out, long long frame, double t_s, const st::vision::InstrumentTrack* t) {
+  out << frame << "," << Num(t_s, 4) << ",";
+  if (!t) {
+    out << std::string(22, ',') << "\n";
+    return;
+  }
+  out << t->track_id << "," << Num(t->tip_px.x(), 2) << "," << Num(t->tip_px.y(), 2) << "," << Num(t->axis.dir.x(), 5) << ","
+      << Num(t->axis.dir.y(), 5);
+  for (const auto& b : t->borders) {
+    out << "," << Num(b.point_px.x(), 2) << "," << Num(b.point_px.y(), 2) << "," << Num(b.dir.x(), 5) << "," << Num(b.dir.y(), 5);
+  }
+  out << "," << Num(t->confidence, 3);
+  if (t->tip_in_camera_mm) {
+    out << "," << Num(t->tip_in_camera_mm->x(), 2) << "," << Num(t->tip_in_camera_mm->y(), 2) << "," << Num(t->tip_in_camera_mm->z(), 2);
+  } else {
+    out << ",,,";
+  }
+  if (t->axis_dir_in_camera) {
+    out << "," << Num(t->axis_dir_in_camera->x(), 5) << "," << Num(t->axis_dir_in_camera->y(), 5) << ","
+        << Num(t->axis_dir_in_camera->z(), 5);
+  } else {
+    out << ",,,";
+  }
+  if (t->right_tip_px) {
+    out << "," << Num(t->right_tip_px->x(), 2) << "," << Num(t->right_tip_px->y(), 2);
+  } else {
+    out << ",,";
+  }
+  out << "\n";
+}
+
+int TrackEndoscope(const st::cli::Args& args) {
+  const auto video = args.get_optional("video");
+  const auto frames = args.get_optional("frames");
+  if (video.has_value() == frames.has_value()) throw st::cli::UsageError("give exactly one of --video FILE and --frames DIR");
+  const double fps = args.get_double("fps");
+  if (!(fps > 0)) throw st::cli::UsageError("--fps must be positive");
+  const double diameter = args.get_double("shaft-diameter-mm");
+  if (!(diameter > 0)) throw st::cli::UsageError("--shaft-diameter-mm must be positive");
+  const st::vision::PinholeCamera camera = st::vision::LoadCamera(args.get("camera"));
+  std::unique_ptr<st::vision::EndoscopeTracker> tracker;
+  const bool stereo = args.has("stereo");
+  if (stereo) {
+    tracker = std::make_unique<st::vision::StereoTipTracker>(st::vision::LoadStereoCamera(camera, args.get("stereo")),
+                                                             st::vision::StereoTipTrackerOptions{});
+  } else {
+    st::vision::FrangiTrackerOptions options;
+    options.camera = camera;
+    options.shaft_radius_mm = 0.5 * diameter;
+    tracker = std::make_unique<st::vision::FrangiTracker>(options);
+  }
+  auto source = FrameSource::Open(video, frames);
+  const fs::path out_path = args.get("out");
+  const fs::path tmp = out_path.string() + ".tmp";
+  std::ofstream out(tmp);
+  if (!out) throw std::invalid_argument("cannot write " + tmp.string());
+  out << kEndoColumns << "\n";
+  cv::Mat image;
+  long long frame = 0;
+  for (; source->next(image); ++frame) {
+    cv::Mat left = image, right;
+    if (stereo) {
+      if (image.cols != 2 * camera.width || image.rows != camera.height) {
+        throw std::invalid_argument("frame " + std::to_string(frame) + " is " + std::to_string(image.cols) + "x" +
+                                    std::to_string(image.rows) + "; stereo frames are side by side, " +
+                                    std::to_string(2 * camera.width) + "x" + std::to_string(camera.height));
+      }
+      left = image(cv::Rect(0, 0, camera.width, camera.height));
+      right = image(cv::Rect(camera.width, 0, camera.width, camera.height));
+    } else if (image.cols != camera.width || image.rows != camera.height) {
+      throw std::invalid_argument("frame " + std::to_string(frame) + " is " + std::to_string(image.cols) + "x" +
+                                  std::to_string(image.rows) + " but the camera is " + std::to_string(camera.width) + "x" +
+                                  std::to_string(camera.height));
+    }
+    const st::vision::TrackedFrame result = tracker->track(left, right);
+    const double t_s = frame / fps;
+    if (result.instruments.empty()) WriteRow(out, frame, t_s, nullptr);
+    for (const auto& inst : result.instruments) WriteRow(out, frame, t_s, &inst);
+  }
+  out.close();
+  if (!out) throw std::runtime_error("failed writing " + tmp.string());
+  fs::rename(tmp, out_path);
+  std::cerr << "smart-trocar track: " << frame << " frames -> " << out_path.string() << "\n";
+  return 0;
+}
+
+int Track(const std::vector<std::string>& argv) {
+  st::cli::Args args(
+      "smart-trocar track --endoscope --camera CAM [--stereo STEREO_CAM] (--video FILE | --frames DIR) --out endo.csv",
+      std::string("Tracks instruments frame by frame. --endoscope: markerless instruments in laparoscope video, "
+                  "monocular (Frangi shaft edges, 3D from the shaft radius) or with --stereo (Hough line pairs, "
+                  "tip triangulated). STEREO_CAM holds the right camera (camera-file keys) and R, T of "
+                  "stereoCalibrate (x_right = R x_left + T, mm); stereo frames are the two channels side by "
+                  "side, left first. --frames reads DIR's images in name order, frame numbers from 0, t_s from "
+                  "--fps. The endo CSV has one row per instrument per frame (one row with empty fields when a "
+                  "frame has none), columns:\n  ") +
+          kEndoColumns +
+          "\ntip/border/axis in pixels of the (left) image, axis_d* the unit image direction from tip to handle; "
+          "tip_*_mm and axis_d*_cam in the left camera frame (mm, x right, y down, z forward), empty when "
+          "not determined; right_tip_* for stereo. Trocar tracking (--poster) is not in this build.");
+  args.flag("endoscope", "track instruments in laparoscope video")
+      .option("poster", "MAP", "trocar mode: the poster map (not available in this build)")
+      .option("camera", "CAM", "camera file (the left camera for stereo)")
+      .option("stereo", "STEREO_CAM", "right camera and extrinsics: stereo tracking")
+      .option("video", "FILE", "input video")
+      .option("frames", "DIR", "input frames folder")
+      .option("fps", "HZ", "frame rate for t_s with --frames", "30")
+      .option("shaft-diameter-mm", "MM", "instrument shaft diameter, monocular 3D", "5")
+      .option("out", "FILE", "output CSV");
+  args.parse(argv);
+  if (!args.is_set("endoscope")) {
+    throw st::cli::UsageError("trocar tracking needs --poster and is not available in this build; use --endoscope");
+  }
+  if (!args.has("camera")) throw st::cli::UsageError("--endoscope needs --camera CAM");
+  if (!args.has("out")) throw st::cli::UsageError("--endoscope needs --out FILE");
+  return TrackEndoscope(args);
+}
+
+const st::cli::RegisterCommand kTrack("", "track", "track instruments frame by frame (--endoscope: laparoscope video)", Track);
+
+}  // namespace

@@ -1,0 +1,174 @@
+#include "vision/endoscope/stereo_tip_tracker.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "vision/endoscope/shaft_pose_3d.h"
+
+namespace st::vision {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+ImageLine AxisOf(const ShaftPair& p) {
+  ImageLine axis;
+  axis.point_px = 0.5 * (p.borders[0].point_px + p.borders[1].point_px);
+  axis.dir = (p.borders[0].dir + p.borders[1].dir).normalized();
+  return axis;
+}
+
+// Unit normal of the plane through a camera centre and an image line, in that camera's frame.
+Eigen::Vector3d PlaneNormal(const PinholeCamera& camera, const ImageLine& line) {
+  const Eigen::Vector3d a = camera.ray(line.point_px), b = camera.ray(line.point_px + 0.1 * camera.width * line.dir);
+  return a.cross(b).normalized();
+}
+
+}  // namespace
+
+std::string StereoTipTrackerOptions::Check() const {
+  if (auto e = pairs.Check(); !e.empty()) return "pairs: " + e;
+  if (!(max_angle_diff_deg > 0)) return "max_angle_diff_deg must be positive";
+  if (!(max_row_diff_fraction > 0)) return "max_row_diff_fraction must be positive";
+  if (max_instruments < 1) return "max_instruments must be at least 1";
+  if (max_misses < 0) return "max_misses must not be negative";
+  return "";
+}
+
+StereoTipTracker::StereoTipTracker(StereoCamera stereo, StereoTipTrackerOptions options)
+    : stereo_(std::move(stereo)), options_(std::move(options)) {
+  if (auto e = stereo_.Check(); !e.empty()) throw std::invalid_argument("StereoCamera: " + e);
+  if (auto e = options_.Check(); !e.empty()) throw std::invalid_argument("StereoTipTrackerOptions: " + e);
+}
+
+void StereoTipTracker::reset() { tracks_.clear(); }
+
+TrackedFrame StereoTipTracker::track(const cv::Mat& left, const cv::Mat& right) {
+  auto check = [](const cv::Mat& image, const PinholeCamera& camera, const char* name) {
+    if (image.empty() || image.depth() != CV_8U) throw std::invalid_argument(std::string(name) + " frame is empty or not 8-bit");
+    if (image.cols != camera.width || image.rows != camera.height) {
+      throw std::invalid_argument(std::string(name) + " frame is " + std::to_string(image.cols) + "x" +
+                                  std::to_string(image.rows) + ", the camera " + std::to_string(camera.width) + "x" +
+                                  std::to_string(camera.height));
+    }
+  };
+  check(left, stereo_.left, "left");
+  check(right, stereo_.right, "right");
+  const double diagonal = std::hypot(left.cols, left.rows);
+
+  // Each track searches near its prior in both channels; remaining slots search from the image centre.
+  struct Found {
+    ShaftPair l, r;
+    int track;  // index into tracks_, -1 for a new one
+  };
+  std::vector<Found> found;
+  auto match = [&](const std::vector<ShaftPair>& ls, const std::vector<ShaftPair>& rs, int track,
+                   const std::vector<Found>& taken) -> std::optional<Found> {
+    for (const ShaftPair& l : ls) {
+      bool used = false;
+      for (const Found& f : taken) used = used || (f.l.tip_px - l.tip_px).norm() < 0.5 * l.separation_px;
+      if (used) continue;
+      const ImageLine al = AxisOf(l);
+      const Eigen::Vector2d ul = stereo_.left.undistort_px(l.tip_px);
+      for (const ShaftPair& r : rs) {
+        const ImageLine ar = AxisOf(r);
+        const double angle = std::acos(std::clamp(std::abs(al.dir.dot(ar.dir)), 0.0, 1.0)) * 180.0 / kPi;
+        if (angle > options_.max_angle_diff_deg) continue;
+        const Eigen::Vector2d ur = stereo_.right.undistort_px(r.tip_px);
+        if (std::abs(ul.y() - ur.y()) > options_.max_row_diff_fraction * left.rows) continue;
+        return Found{l, r, track};
+      }
+    }
+    return std::nullopt;
+  };
+  const auto left_segments = DetectEdgeSegments(left, options_.pairs);
+  const auto right_segments = DetectEdgeSegments(right, options_.pairs);
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    const auto ls = PairSegments(left_segments, left.size(), options_.pairs, tracks_[i].left_tip);
+    const auto rs = PairSegments(right_segments, right.size(), options_.pairs, tracks_[i].right_tip);
+    if (auto f = match(ls, rs, static_cast<int>(i), found)) found.push_back(*f);
+  }
+  if (static_cast<int>(found.size()) < options_.max_instruments) {
+    const auto ls = PairSegments(left_segments, left.size(), options_.pairs);
+    const auto rs = PairSegments(right_segments, right.size(), options_.pairs);
+    while (static_cast<int>(found.size()) < options_.max_instruments) {
+      auto f = match(ls, rs, -1, found);
+      if (!f) break;
+      found.push_back(*f);
+    }
+  }
+
+  std::vector<bool> seen(tracks_.size(), false);
+  TrackedFrame out;
+  for (Found f : found) {
+    InstrumentTrack t;
+    t.axis = AxisOf(f.l);
+    t.axis.point_px = f.l.tip_px;
+    t.borders = f.l.borders;
+    t.tip_px = f.l.tip_px;
+    if (options_.refine) {
+      // Both channels to sub-pixel; the right channel's refined axis and tip replace its pair's.
+      InstrumentTrack r;
+      r.axis = AxisOf(f.r);
+      r.axis.point_px = f.r.tip_px;
+      r.borders = f.r.borders;
+      r.tip_px = f.r.tip_px;
+      if (RefineBorders(left, 1.0, options_.refine_options, t) && RefineBorders(right, 1.0, options_.refine_options, r)) {
+        f.l.tip_px = t.tip_px;
+        f.l.borders = t.borders;
+        f.r.tip_px = r.tip_px;
+        f.r.borders = r.borders;
+      } else {
+        t.axis = AxisOf(f.l);
+        t.axis.point_px = f.l.tip_px;
+        t.borders = f.l.borders;
+        t.tip_px = f.l.tip_px;
+      }
+    }
+    t.right_tip_px = f.r.tip_px;
+    t.confidence = std::clamp(f.l.length_px / diagonal, 0.0, 1.0);
+    // Depth: a fitted model when given, else triangulation.
+    if (options_.depth_model) {
+      const double disparity = (f.l.tip_px - f.r.tip_px).norm();
+      if (auto z = options_.depth_model->depth_mm(f.l.tip_px, disparity); z && *z > 0) {
+        t.tip_in_camera_mm = PointFromDepth(stereo_.left, f.l.tip_px, *z);
+      }
+    } else {
+      t.tip_in_camera_mm = TriangulateMidpoint(stereo_, f.l.tip_px, f.r.tip_px);
+    }
+    // 3D axis: the planes of both channels' axis lines meet in it.
+    const Eigen::Vector3d nl = PlaneNormal(stereo_.left, AxisOf(f.l));
+    const Eigen::Isometry3d left_from_right = stereo_.right_from_left.inverse();
+    const Eigen::Vector3d nr = left_from_right.linear() * PlaneNormal(stereo_.right, AxisOf(f.r));
+    Eigen::Vector3d e = nl.cross(nr);
+    if (e.norm() > 1e-6 && t.tip_in_camera_mm) {
+      e.normalize();
+      const Eigen::Vector3d ahead = *t.tip_in_camera_mm + 10.0 * e;
+      if (ahead.z() > 0 && (stereo_.left.project(ahead) - t.tip_px).dot(t.axis.dir) < 0) e = -e;
+      t.axis_dir_in_camera = e;
+      t.axis_point_in_camera_mm = t.tip_in_camera_mm;
+    }
+    if (f.track >= 0) {
+      Track& tr = tracks_[static_cast<size_t>(f.track)];
+      tr.left_tip = f.l.tip_px;
+      tr.right_tip = f.r.tip_px;
+      tr.misses = 0;
+      seen[static_cast<size_t>(f.track)] = true;
+      t.track_id = tr.id;
+    } else {
+      tracks_.push_back({next_id_, f.l.tip_px, f.r.tip_px, 0});
+      seen.push_back(true);
+      t.track_id = next_id_++;
+    }
+    out.instruments.push_back(t);
+  }
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    if (!seen[i]) ++tracks_[i].misses;
+  }
+  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(), [&](const Track& t) { return t.misses > options_.max_misses; }),
+                tracks_.end());
+  return out;
+}
+
+}  // namespace st::vision

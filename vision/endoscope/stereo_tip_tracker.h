@@ -1,0 +1,57 @@
+// Stereo tip tracker after Dockter, Sweet and Kowalewski (IROS 2014): the shaft line pairs of
+// hough_shafts.h found in each channel independently, the tip at the pair's endpoints nearest the prior
+// (the last tip of the track, the image centre at initialisation), left and right pairs matched by shaft
+// angle and (for a rectified or near-rectified rig) tip row, depth from the tips by calibrated
+// triangulation or by a fitted empirical model (stereo_depth.h). The 3D axis is the intersection of the
+// planes spanned by each channel's axis line and its camera centre.
+//
+// Thread-safety: a StereoTipTracker keeps the previous frame's tracks; one per stream, one thread.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vision/endoscope/border_refine.h"
+#include "vision/endoscope/hough_shafts.h"
+#include "vision/endoscope/instrument_track.h"
+#include "vision/endoscope/stereo_depth.h"
+
+namespace st::vision {
+
+struct StereoTipTrackerOptions {
+  HoughShaftOptions pairs;
+  // Left-right match: largest shaft angle difference (degrees) and tip row difference (fraction of the
+  // image height, after undistortion; a calibrated endoscope is within a few pixels of rectified).
+  double max_angle_diff_deg = 8.0;
+  double max_row_diff_fraction = 0.03;
+  int max_instruments = 2;  // the paper tracks the two tools of a da Vinci scene
+  int max_misses = 5;
+  // Sub-pixel borders and tip in both channels before depth: a 5 mm baseline gives ~23 px of disparity
+  // at 100 mm, so a 1 px tip error is 4 mm of depth; the paper's raw Hough endpoints are not enough.
+  bool refine = true;
+  BorderRefineOptions refine_options{3.0, 4.0, 48, 0.4, true};
+  // Depth from an empirical model instead of triangulation, when given.
+  std::optional<DepthModel> depth_model;
+  std::string Check() const;
+};
+
+class StereoTipTracker final : public EndoscopeTracker {
+ public:
+  StereoTipTracker(StereoCamera stereo, StereoTipTrackerOptions options);  // throws std::invalid_argument
+  // left_bgr and right_bgr: the two channels at the stereo camera's sizes.
+  TrackedFrame track(const cv::Mat& left_bgr, const cv::Mat& right_bgr) override;
+  void reset() override;
+
+ private:
+  struct Track {
+    int id;
+    Eigen::Vector2d left_tip, right_tip;
+    int misses;
+  };
+  StereoCamera stereo_;
+  StereoTipTrackerOptions options_;
+  std::vector<Track> tracks_;
+  int next_id_ = 0;
+};
+
+}  // namespace st::vision
