@@ -9,6 +9,7 @@
 #pragma once
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,17 @@ struct LapScore {
   double mean_px = 0, median_px = 0, angle_median_deg = 0;
   std::vector<double> errors_px;                 // per annotation, +inf for a miss
 };
+
+// Tracks DIR/frames/*.png in name order with the monocular Frangi tracker (default options) and scores
+// them against the one *.xml of DIR. debug_dir, when given, receives overlays (estimates green,
+// annotations red), errors.csv and per-annotation offsets. fps: tracking only, decoding excluded.
+// Throws std::invalid_argument for a missing folder, no frames, not exactly one XML, an unreadable frame.
+struct LapEvaluation {
+  LapScore score;
+  double fps = 0;
+};
+LapEvaluation EvaluateLapSequence(const std::filesystem::path& dir, const std::vector<int>& thresholds_px,
+                                  const std::optional<std::filesystem::path>& debug_dir = std::nullopt);
 
 // estimates: per scored frame, its estimates. Frames absent from `annotations` count in `frames` only.
 LapScore ScoreLapTracking(const LapAnnotations& annotations,
