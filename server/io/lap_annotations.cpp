@@ -105,12 +105,14 @@ LapScore ScoreLapTracking(const LapAnnotations& annotations,
         }
       }
       score.errors_px.push_back(best_d);
+      score.angle_errors_deg.push_back(std::numeric_limits<double>::quiet_NaN());
       if (!best) continue;
       ++score.matched;
       sum += best_d;
       const double est = std::atan2(best->dir_y, best->dir_x);
       double diff = std::fmod(std::abs(est - a.angle_rad), kPi);
       angles.push_back(std::min(diff, kPi - diff) * 180.0 / kPi);
+      score.angle_errors_deg.back() = angles.back();
     }
   }
   for (int t : thresholds_px) {
@@ -232,13 +234,13 @@ LapEvaluation EvaluateLapSequence(const fs::path& dir, const std::vector<int>& t
   if (debug) {
     // Per annotation, in frame order: the error behind the figures, for looking at the worst frames.
     std::ofstream errors(fs::path(*debug) / "errors.csv");
-    errors << "frame,tool,row,col,error_px\n";
+    errors << "frame,tool,row,col,error_px,angle_error_deg\n";
     size_t k = 0;
     for (const auto& [number, found] : estimates) {
       const auto it = truth.find(number);
       if (it == truth.end()) continue;
       for (size_t i = 0; i < it->second.size(); ++i, ++k) {
-        errors << number << "," << i << "," << it->second[i].row << "," << it->second[i].col << "," << score.errors_px[k] << "\n";
+        errors << number << "," << i << "," << it->second[i].row << "," << it->second[i].col << "," << score.errors_px[k] << "," << score.angle_errors_deg[k] << "\n";
       }
     }
   }

@@ -44,6 +44,7 @@ struct LapScore {
   std::vector<std::pair<int, double>> within_px;  // (threshold px, share of annotations)
   double mean_px = 0, median_px = 0, angle_median_deg = 0;
   std::vector<double> errors_px;                 // per annotation, +inf for a miss
+  std::vector<double> angle_errors_deg;          // per annotation, NaN for a miss
 };
 
 // Tracks DIR/frames/*.png in name order with the monocular Frangi tracker (default options) and scores

@@ -48,7 +48,7 @@ void FrangiTracker::reset() {
   tracks_.clear();
 }
 
-std::vector<ShaftFit> FrangiTracker::detect(const cv::Mat& bgr) const {
+std::vector<ShaftFit> FrangiTracker::detect(const cv::Mat& bgr, const std::vector<cv::RotatedRect>& predicted) const {
   if (bgr.empty() || bgr.type() != CV_8UC3) throw std::invalid_argument("FrangiTracker needs an 8-bit BGR image");
   if (options_.camera && (bgr.cols != options_.camera->width || bgr.rows != options_.camera->height)) {
     throw std::invalid_argument("frame is " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
@@ -74,7 +74,7 @@ std::vector<ShaftFit> FrangiTracker::detect(const cv::Mat& bgr) const {
   const cv::Rect fov(regions.field_of_view.x * rf, regions.field_of_view.y * rf, regions.field_of_view.width * rf,
                      regions.field_of_view.height * rf);
 
-  std::vector<cv::RotatedRect> boxes;
+  std::vector<cv::RotatedRect> boxes = predicted;
   for (const ShaftRegion& region : regions.regions) {
     cv::RotatedRect box = region.box;
     box.center *= static_cast<float>(rf);
@@ -138,7 +138,27 @@ std::vector<ShaftFit> FrangiTracker::detect(const cv::Mat& bgr) const {
 }
 
 TrackedFrame FrangiTracker::track(const cv::Mat& bgr, const cv::Mat&) {
-  std::vector<ShaftFit> fits = detect(bgr);
+  // The previous pose of each track as a box: from its tip to where its axis leaves the image.
+  std::vector<cv::RotatedRect> predicted;
+  if (options_.predicted_boxes) {
+    const cv::Rect frame(0, 0, bgr.cols, bgr.rows);
+    for (const Track& t : tracks_) {
+      const Eigen::Vector2d tip = t.last.tip_px, up = t.last.axis.dir;
+      double length = 0;
+      while (length < bgr.cols + bgr.rows) {
+        const Eigen::Vector2d q = tip + (length + 2) * up;
+        if (!frame.contains(cv::Point(static_cast<int>(q.x()), static_cast<int>(q.y())))) break;
+        length += 2;
+      }
+      const double width = std::abs(t.last.borders[0].signed_distance(tip) - t.last.borders[1].signed_distance(tip));
+      if (length < 2 * width || width < 2) continue;
+      const Eigen::Vector2d centre = tip + 0.5 * length * up;
+      predicted.emplace_back(cv::Point2f(static_cast<float>(centre.x()), static_cast<float>(centre.y())),
+                             cv::Size2f(static_cast<float>(length), static_cast<float>(width)),
+                             static_cast<float>(std::atan2(up.y(), up.x()) * 180.0 / kPi));
+    }
+  }
+  std::vector<ShaftFit> fits = detect(bgr, predicted);
   const double diagonal = std::hypot(bgr.cols, bgr.rows);
   std::vector<bool> used(fits.size(), false);
   TrackedFrame out;

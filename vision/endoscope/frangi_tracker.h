@@ -31,11 +31,15 @@ struct FrangiTrackerOptions {
   double region_width_px = 360.0;
   double frangi_width_px = 180.0;
   // Also propose boxes from long parallel edge pairs (hough_shafts.h), for shafts whose low-chroma
-  // region merges with a dark shadow so that no box of the chroma mask is shaft-like. Off gives the
-  // paper's pipeline alone.
-  bool line_pair_boxes = true;
+  // region merges with a dark shadow so that no box of the chroma mask is shaft-like. Off by default: on
+  // the real sequence it found no shaft the regions missed (text overlays and speculars make the pairs)
+  // and it costs a Hough transform per frame.
+  bool line_pair_boxes = false;
   HoughShaftOptions line_pairs;
   int max_line_pair_boxes = 6;
+  // Search each tracked instrument's previous pose as a box too (the paper refines inside the box most
+  // compatible with the previous pose; this also covers frames where no region box is shaft-like).
+  bool predicted_boxes = true;
   // Sub-pixel borders on the full image (border_refine.h); needed for 3D, where depth follows width.
   bool refine_borders = true;
   BorderRefineOptions refine;
@@ -65,7 +69,9 @@ class FrangiTracker final : public EndoscopeTracker {
   void reset() override;
 
   // The shaft candidates of one frame without tracking (every box that yields a border pair).
-  std::vector<ShaftFit> detect(const cv::Mat& bgr) const;
+  // predicted: boxes (full-image pixels) where tracked instruments were, searched as well, so that a
+  // shaft whose region merges with a shadow in this frame is still refined where it was.
+  std::vector<ShaftFit> detect(const cv::Mat& bgr, const std::vector<cv::RotatedRect>& predicted = {}) const;
 
  private:
   struct Track {

@@ -39,8 +39,9 @@ struct ShaftLineOptions {
   double max_tilt_deg = 12.0;
   // Hough angle step, degrees. 0.5 keeps the axis well under the 3 degree goal before refinement.
   double tilt_step_deg = 0.5;
-  // Largest angle between the two borders, degrees (parallel-line constraint, with perspective).
-  double max_border_angle_deg = 10.0;
+  // Largest angle between the two borders, degrees (parallel-line constraint, with perspective: the
+  // silhouette lines of a shaft pointing 45 degrees into the view from 40 mm converge by over 10 degrees).
+  double max_border_angle_deg = 15.0;
   // Frangi responses below this do not vote ("a very low threshold" in the paper).
   double min_response = 0.05;
   // Widening of the box across, as a factor of its half-width, so both borders lie inside.

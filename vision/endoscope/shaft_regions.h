@@ -19,8 +19,10 @@ struct ShaftRegionOptions {
   // Smallest box width as a fraction of the image width. 0.02: a 5 mm shaft 150 mm from a 70 degree
   // scope is ~3 % of the width; thinner boxes are wires, sutures or thresholding slivers.
   double min_width_fraction = 0.02;
-  // Length / width ratio to keep a box (the paper: 2, instruments are long and thin).
-  double min_aspect = 2.0;
+  // Length / width ratio to keep a box. The paper keeps 2 (instruments are long and thin); 1.5 here,
+  // because a dark shaft merged with its shadow makes a wedge under twice as long as wide (seen on the
+  // real sequence), and the later border-pair test (two near-parallel Frangi borders) rejects blobs.
+  double min_aspect = 1.5;
   // Distance-transform threshold as a fraction of the image width: bridges thinner than twice this are
   // cut. 0.008 (~3 px at 384, ~6 px at 720) splits a shaft from a touching shadow without thinning it
   // away.
