@@ -23,6 +23,13 @@ void print_listing(const std::string& group) {
     std::string left = "  " + c->name;
     std::cout << left << std::string(left.size() < 14 ? 14 - left.size() : 1, ' ') << c->summary << "\n";
   }
+  if (!group.empty()) return;
+  for (const auto& g : Registry::instance().groups()) {
+    std::string names;
+    for (const auto* c : Registry::instance().list(g)) names += (names.empty() ? "" : ", ") + c->name;
+    std::string left = "  " + g;
+    std::cout << left << std::string(left.size() < 14 ? 14 - left.size() : 1, ' ') << g << " NAME: " << names << "\n";
+  }
 }
 
 // Runs one command, mapping its failures to one line on stderr and an exit code.

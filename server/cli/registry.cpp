@@ -27,4 +27,11 @@ std::vector<const Command*> Registry::list(const std::string& group) const {
   return out;
 }
 
+std::vector<std::string> Registry::groups() const {
+  std::vector<std::string> out;
+  for (const auto& [key, command] : commands_)
+    if (!key.first.empty() && (out.empty() || out.back() != key.first)) out.push_back(key.first);
+  return out;
+}
+
 }  // namespace st::cli

@@ -31,6 +31,8 @@ class Registry {
   const Command* find(const std::string& group, const std::string& name) const;
   // Commands of one group in name order.
   std::vector<const Command*> list(const std::string& group) const;
+  // Names of the groups that have commands ("bench", "cohort", "eval"), in order.
+  std::vector<std::string> groups() const;
 
  private:
   std::map<std::pair<std::string, std::string>, Command> commands_;

@@ -15,6 +15,7 @@
 
 #include "server/cli/args.h"
 #include "server/cli/registry.h"
+#include "server/track/trocar_tracking.h"
 #include "vision/endoscope/frangi_tracker.h"
 #include "vision/endoscope/stereo_tip_tracker.h"
 
@@ -159,9 +160,30 @@ int TrackEndoscope(const st::cli::Args& args) {
   return 0;
 }
 
+int TrackTrocar(const st::cli::Args& args) {
+  if (!args.has("camera")) throw st::cli::UsageError("trocar mode needs --camera CAM");
+  if (!args.has("out")) throw st::cli::UsageError("trocar mode needs --out FILE");
+  if (!args.has("poster") && !args.has("aruco-area"))
+    throw st::cli::UsageError("trocar mode needs --poster MAP (or --aruco-area WxH); --endoscope for laparoscope video");
+  st::server::TrocarTrackingJob job;
+  job.camera = args.get("camera");
+  if (auto p = args.get_optional("poster")) job.poster = *p;
+  job.aruco_area = args.get_optional("aruco-area");
+  if (auto v = args.get_optional("video")) job.video = *v;
+  if (auto f = args.get_optional("frames")) job.frames = *f;
+  job.fps = args.get_double("fps");
+  job.tracking_mode = !args.is_set("full-detection");
+  job.out = args.get("out");
+  const auto summary = st::server::RunTrocarTracking(job);
+  std::cerr << "smart-trocar track: " << summary.valid << " of " << summary.frames << " frames with a pose -> "
+            << job.out.string() << "\n";
+  return 0;
+}
+
 int Track(const std::vector<std::string>& argv) {
   st::cli::Args args(
-      "smart-trocar track --endoscope --camera CAM [--stereo STEREO_CAM] (--video FILE | --frames DIR) --out endo.csv",
+      "smart-trocar track --camera CAM (--poster MAP | --aruco-area WxH) (--video FILE | --frames DIR) --out poses.csv\n"
+      "       smart-trocar track --endoscope --camera CAM [--stereo STEREO_CAM] (--video FILE | --frames DIR) --out endo.csv",
       std::string("Tracks instruments frame by frame. --endoscope: markerless instruments in laparoscope video, "
                   "monocular (Frangi shaft edges, 3D from the shaft radius) or with --stereo (Hough line pairs, "
                   "tip triangulated). STEREO_CAM holds the right camera (camera-file keys) and R, T of "
@@ -172,9 +194,14 @@ int Track(const std::vector<std::string>& argv) {
           kEndoColumns +
           "\ntip/border/axis in pixels of the (left) image, axis_d* the unit image direction from tip to handle; "
           "tip_*_mm and axis_d*_cam in the left camera frame (mm, x right, y down, z forward), empty when "
-          "not determined; right_tip_* for stereo. Trocar tracking (--poster) is not in this build.");
+          "not determined; right_tip_* for stereo.\n"
+          "Without --endoscope: trocar mode, the camera's pose in the room from the ceiling poster (--poster) or an "
+          "ArUco board (--aruco-area), written as the pose CSV frame,t_s,valid,x_mm,y_mm,z_mm,qw,qx,qy,qz,rms_px,points "
+          "(room_from_camera; valid=0 where no pose was found).");
   args.flag("endoscope", "track instruments in laparoscope video")
-      .option("poster", "MAP", "trocar mode: the poster map (not available in this build)")
+      .option("poster", "MAP", "trocar mode: the ceiling poster map (poster.json)")
+      .option("aruco-area", "WxH", "trocar mode: an ArUco grid board designed for this area (mm) instead of a poster")
+      .flag("full-detection", "trocar mode: detect over the whole image every frame (no tracking mode)")
       .option("camera", "CAM", "camera file (the left camera for stereo)")
       .option("stereo", "STEREO_CAM", "right camera and extrinsics: stereo tracking")
       .option("video", "FILE", "input video")
@@ -183,14 +210,12 @@ int Track(const std::vector<std::string>& argv) {
       .option("shaft-diameter-mm", "MM", "instrument shaft diameter, monocular 3D", "5")
       .option("out", "FILE", "output CSV");
   args.parse(argv);
-  if (!args.is_set("endoscope")) {
-    throw st::cli::UsageError("trocar tracking needs --poster and is not available in this build; use --endoscope");
-  }
+  if (!args.is_set("endoscope")) return TrackTrocar(args);
   if (!args.has("camera")) throw st::cli::UsageError("--endoscope needs --camera CAM");
   if (!args.has("out")) throw st::cli::UsageError("--endoscope needs --out FILE");
   return TrackEndoscope(args);
 }
 
-const st::cli::RegisterCommand kTrack("", "track", "track instruments frame by frame (--endoscope: laparoscope video)", Track);
+const st::cli::RegisterCommand kTrack("", "track", "trocar pose from the ceiling, or instruments in laparoscope video (--endoscope)", Track);
 
 }  // namespace

@@ -5,26 +5,13 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "server/run_cli.h"
 #include "support.h"
 
 namespace {
 
-struct Run {
-  int exit_code = -1;
-  std::string out;  // stdout and stderr together
-};
-
-Run RunCli(const std::string& args) {
-  const std::string command = (st::testing::binary_dir() / "smart-trocar").string() + " " + args + " 2>&1";
-  Run run;
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) run.out += buffer.data();
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
+using st::testing::Run;
+using st::testing::RunCli;
 
 int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 

@@ -18,7 +18,7 @@ TEST_CASE("full detection names every cross it finds correctly and finds nearly 
   int visible = 0, found = 0, wrong = 0, bad_corners = 0;
   std::vector<double> corner_err;
   for (int i = 0; i < 20; ++i) {
-    const TrocarFrame frame = ceiling.renderer->Render(st::testing::StandardFrame(st::testing::RandomStandardPose(rng), rng));
+    const TrocarFrame frame = ceiling.renderer->Render(StandardFrameSpec(RandomStandardPose(rng), rng));
     for (const auto& c : frame.crosses) visible += c.visible_points == kCrossFeatureCount;
     const Eigen::Isometry3d camera_from_room = frame.room_from_camera.inverse();
     for (const auto& d : target.DetectCrosses(frame.image, ceiling.camera)) {
@@ -50,7 +50,7 @@ TEST_CASE("tracking mode meets the trocar issue's accuracy under standard condit
   int frames = 0, valid = 0;
   for (int trajectory = 0; trajectory < 4; ++trajectory) {
     TrocarTracker tracker(target, ceiling.camera);
-    const Eigen::Isometry3d start = st::testing::RandomStandardPose(rng);
+    const Eigen::Isometry3d start = RandomStandardPose(rng);
     for (int f = 0; f < 60; ++f, ++frames) {
       // A trocar pivoting and drifting at a few degrees per second.
       const double s = f / 30.0;
@@ -58,7 +58,7 @@ TEST_CASE("tracking mode meets the trocar issue's accuracy under standard condit
       pose.linear() = start.linear() * Eigen::AngleAxisd(0.15 * std::sin(1.3 * s), Eigen::Vector3d::UnitX()) *
                       Eigen::AngleAxisd(0.1 * std::sin(0.9 * s), Eigen::Vector3d::UnitY());
       pose.translation() += Eigen::Vector3d(30 * std::sin(0.7 * s), 20 * std::cos(1.1 * s), 0);
-      const TrocarFrame frame = ceiling.renderer->Render(st::testing::StandardFrame(pose, rng));
+      const TrocarFrame frame = ceiling.renderer->Render(StandardFrameSpec(pose, rng));
       const TrackedFrame tracked = tracker.Track(frame.image, static_cast<std::int64_t>(f * 1e6 / 30));
       if (!tracked.pose.valid()) continue;
       ++valid;
