@@ -3,26 +3,13 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "server/io/csv.h"
+#include "server/io/csv_rows.h"
 
 namespace st::server {
 
 analytics::EegSignals ReadEegCsv(std::istream& in, const std::string& source) {
   analytics::EegSignals eeg;
-  std::string line;
-  long long line_no = 0;
-  bool header = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    if (!header) {
-      if (line != "t_s,attention,meditation")
-        throw std::invalid_argument(source + ":" + std::to_string(line_no) + ": header must be 't_s,attention,meditation'");
-      header = true;
-      continue;
-    }
-    const CsvLine f(line, source, line_no);
+  ForEachCsvRow(in, source, "t_s,attention,meditation", [&](const CsvLine& f) {
     f.expect_columns(3);
     const auto t = f.time_us(0, "t_s");
     if (!eeg.t_us.empty() && t <= eeg.t_us.back()) f.fail(0, "t_s", "must increase");
@@ -32,7 +19,7 @@ analytics::EegSignals ReadEegCsv(std::istream& in, const std::string& source) {
     eeg.t_us.push_back(t);
     eeg.attention.push_back(att);
     eeg.meditation.push_back(med);
-  }
+  });
   if (eeg.t_us.size() < 2) throw std::invalid_argument(source + ": needs the header and at least 2 rows");
   return eeg;
 }

@@ -4,7 +4,7 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "server/io/csv.h"
+#include "server/io/csv_rows.h"
 
 namespace st::server {
 
@@ -18,19 +18,7 @@ constexpr const char* kHeader =
 
 std::vector<analytics::FlsTask> ReadFlsTable(std::istream& in, const std::string& source) {
   std::vector<analytics::FlsTask> tasks;
-  std::string line;
-  long long line_no = 0;
-  bool header = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    if (!header) {
-      if (line != kHeader) throw std::invalid_argument(source + ":" + std::to_string(line_no) + ": header must be '" + kHeader + "'");
-      header = true;
-      continue;
-    }
-    const CsvLine f(line, source, line_no);
+  ForEachCsvRow(in, source, kHeader, [&](const CsvLine& f) {
     f.expect_columns(9);
     analytics::FlsTask t;
     t.name = f.text(0);
@@ -49,8 +37,7 @@ std::vector<analytics::FlsTask> ReadFlsTable(std::istream& in, const std::string
     if (!std::isnan(max)) t.max_time_s = max;
     if (!(t.cutoff_time_s() > t.proficiency_time_s)) f.fail(8, "max_time_limit_s", "must exceed the proficiency time");
     tasks.push_back(std::move(t));
-  }
-  if (!header) throw std::invalid_argument(source + ": empty file, expected the FLS table header");
+  });
   return tasks;
 }
 
