@@ -144,8 +144,10 @@ Eigen::VectorXd Model::probabilities(const Eigen::VectorXd& full) const {
   for (Eigen::Index i = 0; i < train_z.rows(); ++i) d.emplace_back((train_z.row(i).transpose() - z).squaredNorm(), train_y[static_cast<std::size_t>(i)]);
   const auto k = std::min<std::size_t>(d.size(), static_cast<std::size_t>(std::max(1.0, spec.parameter)));
   std::partial_sort(d.begin(), d.begin() + static_cast<long>(k), d.end());
+  // Laplace-smoothed vote shares over the classes seen in training: one neighbour is evidence, not
+  // certainty. Ties between classes are broken towards the nearer neighbours by a tiny rank weight.
   Eigen::VectorXd votes = Eigen::VectorXd::Zero(classes);
-  // Ties between classes are broken towards the nearer neighbours by a tiny rank weight.
+  for (int label : train_y) votes[label] = 1.0;
   for (std::size_t i = 0; i < k; ++i) votes[d[i].second] += 1.0 + 1e-6 * static_cast<double>(k - i);
   return votes / votes.sum();
 }

@@ -2,7 +2,8 @@
 //   LDA: shared covariance S_w (pooled within-class), shrunk S = (1 - g) S_w + g (tr S_w / D) I;
 //        score_c(z) = mu_c' S^-1 z - mu_c' S^-1 mu_c / 2 + ln pi_c; probabilities = softmax(score).
 //   Logistic: multinomial softmax(W z + b), minimising mean cross-entropy + (lambda/2) |W|^2 by Newton.
-//   kNN: the k nearest training vectors (Euclidean) vote; probabilities are vote shares.
+//   kNN: the k nearest training vectors (Euclidean) vote; probabilities are Laplace-smoothed vote shares
+//        (votes + 1) / (k + classes seen).
 // Feature subset: with top_features > 0 the model keeps the top_features inputs of highest one-way ANOVA F
 // between the training classes (F = between-class variance / within-class variance) and ignores the rest;
 // ranking happens inside FitModel, so cross-validation scores the selection honestly.
