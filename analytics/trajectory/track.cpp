@@ -130,11 +130,7 @@ std::vector<InstrumentTrack> TracksFromSamples(const std::vector<InstrumentSampl
   }
   for (InstrumentTrack& track : tracks) {
     Eigen::Vector3d pivot;
-    if (!EstimatePivot(track, pivot)) continue;
-    for (std::size_t i = 0; i < track.size(); ++i) {
-      const Eigen::Vector3d d = pivot - track.tip_mm[i];
-      if (d.norm() > 1e-6) track.axis[i] = d.normalized();
-    }
+    if (EstimatePivot(track, pivot)) track.pivot_mm = pivot;
   }
   return tracks;
 }

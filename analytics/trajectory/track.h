@@ -5,6 +5,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,9 @@ struct InstrumentTrack {
   std::vector<double> insertion_mm;            // NaN where unknown
   std::vector<double> gripper_rad;             // NaN where unknown
   std::vector<Eigen::Vector3d> axis;           // unit instrument axis, NaN where unknown
+  // The trocar pivot when known: the axis is then the unit vector from the (smoothed) tip to it, and
+  // `axis` is not read.
+  std::optional<Eigen::Vector3d> pivot_mm;
 
   std::size_t size() const { return t_us.size(); }
   void reserve(std::size_t n);
@@ -32,8 +36,8 @@ struct InstrumentTrack {
 };
 
 // Groups samples into one track per (port, code) in order of first appearance, skipping samples of empty
-// ports and samples without a tip. When insertion depths are known, the instrument axis is recovered from
-// the pivot (see EstimatePivot). Throws std::invalid_argument naming the sample index when time goes
+// ports and samples without a tip. When insertion depths are known, the pivot is estimated (EstimatePivot)
+// and gives the instrument axis. Throws std::invalid_argument naming the sample index when time goes
 // backwards within a port.
 std::vector<InstrumentTrack> TracksFromSamples(const std::vector<InstrumentSample>& samples);
 

@@ -55,16 +55,22 @@ TrajectorySegment Resample(const InstrumentTrack& track, std::size_t begin, std:
     s.raw_tip_mm.col(k) = track.tip_mm[j] + w * (track.tip_mm[j1] - track.tip_mm[j]);
     s.insertion_mm[k] = Lerp(track.insertion_mm[j], track.insertion_mm[j1], w);
     s.gripper_rad[k] = Lerp(track.gripper_rad[j], track.gripper_rad[j1], w);
+    if (track.pivot_mm) continue;  // the axis follows from the smoothed tip below
     Eigen::Vector3d a = track.axis[j] + w * (track.axis[j1] - track.axis[j]);
     if (!a.allFinite()) a = w < 0.5 ? track.axis[j] : track.axis[j1];
     s.axis.col(k) = a.allFinite() && a.norm() > 1e-9 ? Eigen::Vector3d(a.normalized()) : a;
   }
   const double fc = o.smoothing_cutoff_hz;
-  s.tip_mm = ZeroPhaseLowPass(s.raw_tip_mm, fc, o.rate_hz);
+  ZeroPhaseLowPassInto(s.raw_tip_mm, fc, o.rate_hz, s.tip_mm);
   s.insertion_mm = SmoothKnown(s.insertion_mm, fc, o.rate_hz);
   s.gripper_rad = SmoothKnown(s.gripper_rad, fc, o.rate_hz);
-  if (s.axis.allFinite()) {
-    s.axis = ZeroPhaseLowPass(s.axis, fc, o.rate_hz);
+  if (track.pivot_mm) {
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const Eigen::Vector3d d = *track.pivot_mm - s.tip_mm.col(k);
+      s.axis.col(k) = d.norm() > 1e-6 ? Eigen::Vector3d(d.normalized()) : Eigen::Vector3d::Constant(InstrumentSample::kUnknown);
+    }
+  } else if (s.axis.allFinite()) {
+    ZeroPhaseLowPassInto(s.axis, fc, o.rate_hz, s.axis);
     s.axis.colwise().normalize();
   }
   return s;

@@ -4,7 +4,8 @@
 // at rate_hz from its first observation by linear interpolation (axis: interpolated then renormalised).
 // Gaps longer than max_gap_s (instrument out, marker lost) are not bridged: metrics sum over segments and
 // never invent travel across a gap. Smoothing: the zero-phase Butterworth of butterworth.h with cut-off
-// smoothing_cutoff_hz on tip, insertion, gripper and axis; the unsmoothed resampled tip is kept for the
+// smoothing_cutoff_hz on tip, insertion, gripper and axis (an axis given by a pivot is recomputed from the
+// smoothed tip instead); the unsmoothed resampled tip is kept for the
 // tremor measure, which needs the frequencies smoothing removes.
 // Thread-safety: plain values and free functions; safe from any thread.
 #pragma once
