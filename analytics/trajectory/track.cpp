@@ -92,24 +92,30 @@ std::vector<InstrumentTrack> TracksFromSamples(const std::vector<InstrumentSampl
   // Per port: the last time seen and the track its last sample went to, so that the common case (same
   // instrument as the previous sample of the port) needs no map lookup by strings.
   struct PortState {
+    std::string port;
     std::int64_t last_t_us;
     std::size_t track = SIZE_MAX;
   };
-  std::map<std::string, PortState> ports;
+  // A session has a handful of ports: a short list searched in order beats a map keyed by strings.
+  std::vector<PortState> ports;
   // A first look at the ports sizes the tracks, so that an hour of samples is not copied while growing.
-  std::map<std::string, std::size_t> port_counts;
-  for (std::size_t i = 0; i < samples.size() && i < 64; ++i) ++port_counts[samples[i].port];
-  const std::size_t per_port_hint = samples.size() / std::max<std::size_t>(1, port_counts.size()) + 16;
-  PortState* state = nullptr;
-  const std::string* state_port = nullptr;
+  std::size_t first_ports = 0;
+  for (std::size_t i = 0; i < samples.size() && i < 64; ++i) {
+    bool seen = false;
+    for (std::size_t j = 0; j < i && !seen; ++j) seen = SameText(samples[j].port, samples[i].port);
+    first_ports += !seen;
+  }
+  const std::size_t per_port_hint = samples.size() / std::max<std::size_t>(1, first_ports) + 16;
+  std::size_t current = SIZE_MAX;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const InstrumentSample& s = samples[i];
-    if (!state_port || !SameText(*state_port, s.port)) {
-      auto it = ports.find(s.port);  // find first: emplace would build a node (and copy the name) every time
-      if (it == ports.end()) it = ports.emplace(s.port, PortState{s.t_us}).first;
-      state = &it->second;
-      state_port = &it->first;
+    if (current == SIZE_MAX || !SameText(ports[current].port, s.port)) {
+      current = SIZE_MAX;
+      for (std::size_t p = 0; p < ports.size() && current == SIZE_MAX; ++p)
+        if (SameText(ports[p].port, s.port)) current = p;
+      if (current == SIZE_MAX) current = ports.size(), ports.push_back({s.port, s.t_us});
     }
+    PortState* state = &ports[current];
     if (s.t_us < state->last_t_us)
       throw std::invalid_argument("sample " + std::to_string(i) + ": time goes backwards for port " + s.port + " (" +
                                   std::to_string(s.t_us) + " us after " + std::to_string(state->last_t_us) + " us)");
