@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <set>
+#include <unistd.h>
 
 #include "analytics/scoring/cohort.h"
 #include "analytics/stats/summary.h"

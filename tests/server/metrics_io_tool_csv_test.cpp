@@ -5,6 +5,7 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <unistd.h>
 
 #include "analytics/metrics/session_metrics.h"
 #include "server/io/eeg_csv.h"
