@@ -2,20 +2,35 @@
 
 #include <algorithm>
 #include <cmath>
-#include <regex>
+#include <cctype>
 #include <stdexcept>
 
 namespace st::analytics {
 
 FlsRepetitionRule ParseFlsRepetitionRule(const std::string& text) {
-  static const std::regex kRule(R"(^\s*(\d+)\s+consecutive(?:\s*\+\s*(\d+)\s+non-?consecutive)?\s*$)", std::regex::icase);
-  std::smatch m;
-  if (!std::regex_match(text, m, kRule))
-    throw std::invalid_argument("repetition rule must read 'N consecutive' or 'N consecutive + M nonconsecutive', got '" + text + "'");
+  // Words of the rule with '+' as its own word: "2 consecutive + 10 nonconsecutive".
+  std::vector<std::string> words;
+  std::string word;
+  for (char c : text + " ") {
+    if (std::isspace(static_cast<unsigned char>(c)) || c == '+') {
+      if (!word.empty()) words.push_back(word), word.clear();
+      if (c == '+') words.emplace_back("+");
+    } else {
+      word += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    }
+  }
+  const auto count = [&](const std::string& w) {
+    if (w.empty() || w.size() > 3 || !std::all_of(w.begin(), w.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); }))
+      return -1;
+    return std::stoi(w);
+  };
   FlsRepetitionRule r;
-  r.consecutive = std::stoi(m[1].str());
-  r.nonconsecutive = m[2].matched ? std::stoi(m[2].str()) : 0;
-  if (r.consecutive < 1) throw std::invalid_argument("repetition rule needs at least 1 consecutive trial: '" + text + "'");
+  const bool single = words.size() == 2, with_further = words.size() == 5;
+  if (!(single || with_further) || words[1] != "consecutive" || (r.consecutive = count(words[0])) < 1 ||
+      (with_further && (words[2] != "+" || (words[4] != "nonconsecutive" && words[4] != "non-consecutive") ||
+                (r.nonconsecutive = count(words[3])) < 0)))
+    throw std::invalid_argument("repetition rule must read 'N consecutive' or 'N consecutive + M nonconsecutive' (N >= 1), got '" +
+                                text + "'");
   return r;
 }
 
