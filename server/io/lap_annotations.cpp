@@ -188,7 +188,10 @@ LapEvaluation EvaluateLapSequence(const fs::path& dir, const std::vector<int>& t
   std::ofstream offsets;
   if (debug) offsets.open(*debug / "offsets.txt");
   cv::setNumThreads(1);
-  st::vision::FrangiTracker tracker(st::vision::FrangiTrackerOptions{});
+  // The annotations mark the instrument head (jaws and clevis), not the jaw tips.
+  st::vision::FrangiTrackerOptions options;
+  options.lines.tip_rule = st::vision::TipRule::kHeadCentre;
+  st::vision::FrangiTracker tracker(options);
   std::map<long long, std::vector<LapEstimate>> estimates;
   double seconds = 0;
   for (const fs::path& file : frames) {

@@ -66,9 +66,9 @@ TEST_CASE("the Frangi tracker on the real laparoscopic sequence keeps its measur
   const LapEvaluation e = EvaluateLapSequence(dir, {20, 40});
   CHECK(e.score.frames == 150);
   CHECK(e.score.annotations == 257);
-  CHECK(e.score.within_px[0].second >= 0.40);
-  CHECK(e.score.within_px[1].second >= 0.48);
-  CHECK(e.score.angle_median_deg <= 9.0);
+  CHECK(e.score.within_px[0].second >= 0.58);
+  CHECK(e.score.within_px[1].second >= 0.77);
+  CHECK(e.score.angle_median_deg <= 4.0);
 }
 
 TEST_CASE("the Frangi tracker on the real laparoscopic sequence meets the issue's targets", "[.][server][lap][data][lap-targets]") {

@@ -255,9 +255,16 @@ std::optional<ShaftFit> FitShaftInBox(const cv::Mat& frangi, double s, const cv:
   if (end_u < 0 || end_u > distal_u) end_u = distal_u;
   fit.distal_px = axis.point_px + distal_u * to_tip;
   fit.shaft_end_px = axis.point_px + end_u * to_tip;
-  fit.track.tip_px = o.tip_rule == TipRule::kFrangiMax ? fit.frangi_tip_px : 0.5 * (fit.distal_px + fit.shaft_end_px);
+  switch (o.tip_rule) {
+    case TipRule::kFrangiMax: fit.track.tip_px = fit.frangi_tip_px; break;
+    case TipRule::kHeadCentre: fit.track.tip_px = 0.5 * (fit.distal_px + fit.shaft_end_px); break;
+    case TipRule::kDistalEnd: fit.track.tip_px = fit.distal_px; break;
+  }
   fit.track.axis = axis;
   fit.track.borders = {b0->line, b1->line};
+  for (ImageLine& b : fit.track.borders) {
+    if (b.dir.dot(axis.dir) < 0) b.dir = -b.dir;  // borders run like the axis, tip towards handle
+  }
   // Region contrast: the tool mask fills the band between the borders and not the bands just outside
   // (one outside band may hold a shadow, so the emptier one counts). Text, speculars and tissue folds
   // between two parallel edges fail this.

@@ -8,7 +8,8 @@
 // jaws or hook between the end of the shaft tube and the distal tip): along the axis, the shaft end E is
 // where the low-chroma width first falls under head_width_ratio of the shaft's width between its
 // borders, the distal end T is where the low-chroma run along the axis stops; the head is (E + T) / 2,
-// which is T itself for a tool without a narrower head.
+// which is T itself for a tool without a narrower head. kDistalEnd: T, the instrument's distal tip
+// (jaw tips), what 3D tracking wants.
 //
 // Weighted Hough: each pixel of the half with Frangi response V > min_response votes V for the lines
 // through it whose direction is within max_tilt of the box's, parametrised by (tilt phi, offset o) with
@@ -25,10 +26,10 @@
 
 namespace st::vision {
 
-enum class TipRule { kFrangiMax, kHeadCentre };
+enum class TipRule { kFrangiMax, kHeadCentre, kDistalEnd };
 
 struct ShaftLineOptions {
-  TipRule tip_rule = TipRule::kHeadCentre;
+  TipRule tip_rule = TipRule::kDistalEnd;
   // Width, as a share of the shaft's, under which the tool is past its tube (jaws, hook, clevis).
   double head_width_ratio = 0.75;
   // Gap along the axis, as a share of the shaft width, that a low-chroma run may have (speculars, the
