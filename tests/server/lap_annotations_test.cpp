@@ -71,7 +71,7 @@ TEST_CASE("the Frangi tracker on the real laparoscopic sequence keeps its measur
   CHECK(e.score.angle_median_deg <= 4.0);
 }
 
-TEST_CASE("the Frangi tracker on the real laparoscopic sequence meets the issue's targets", "[.][server][lap][data][lap-targets]") {
+TEST_CASE("the Frangi tracker on the real laparoscopic sequence meets the issue's targets", "[.][lap-targets]") {
   const auto dir = st::testing::shared_data() / "lap-tool-tracking";
   ST_SKIP_WITHOUT(dir / "train.xml");
   const LapEvaluation e = EvaluateLapSequence(dir, {20, 40});

@@ -12,6 +12,7 @@
 #include "vision/endoscope/frangi_tracker.h"
 #include "vision/endoscope/shaft_drawing.h"
 #include "vision/endoscope/stereo_tip_tracker.h"
+#include "tests/vision/endoscope_sweep.h"
 
 using namespace st::vision;
 
@@ -19,21 +20,15 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 1e300 : v[v.size() / 2];
-}
-
-// Frame i of a smooth sweep: the tip from 50 to 150 mm deep, the shaft leaving towards the upper right.
 DrawnShaft SweepShaft(int i, int n) {
-  const double s = static_cast<double>(i) / std::max(1, n - 1);
+  const auto pose = st::testing::Sweep(i, n);
   DrawnShaft shaft;
-  const double z = 50.0 + 100.0 * s;
-  shaft.tip_in_camera_mm = Eigen::Vector3d((-0.10 + 0.08 * std::sin(3 * s)) * z, (0.08 - 0.06 * s) * z, z);
-  const double yaw = -0.5 + 0.3 * std::cos(2 * s);
-  shaft.dir_to_handle = Eigen::Vector3d(std::cos(yaw), std::sin(yaw), -0.35).normalized();
+  shaft.tip_in_camera_mm = pose.tip_in_camera_mm;
+  shaft.dir_to_handle = pose.dir_to_handle;
   return shaft;
 }
+
+using st::testing::Median;
 
 }  // namespace
 
