@@ -15,15 +15,6 @@
 namespace st::vision {
 namespace {
 
-float Bilinear(const cv::Mat& f, double x, double y) {
-  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
-  if (x0 < 0 || y0 < 0 || x0 + 1 >= f.cols || y0 + 1 >= f.rows) return std::numeric_limits<float>::quiet_NaN();
-  const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
-  const float* r0 = f.ptr<float>(y0);
-  const float* r1 = f.ptr<float>(y0 + 1);
-  return (1 - ay) * ((1 - ax) * r0[x0] + ax * r0[x0 + 1]) + ay * ((1 - ax) * r1[x0] + ax * r1[x0 + 1]);
-}
-
 std::optional<ImageLine> FitTls(const std::vector<Eigen::Vector2d>& pts) {
   if (pts.size() < 3) return std::nullopt;
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -101,15 +92,20 @@ bool RefineBorders(const cv::Mat& bgr, double scale, const BorderRefineOptions& 
   const Eigen::Vector3d contrast = outside - inside;
   if (contrast.norm() < 4.0) return false;
   const Eigen::Vector3d w = contrast / contrast.squaredNorm();
-  cv::Mat chroma(view.size(), CV_32F);
-  for (int y = 0; y < view.rows; ++y) {
-    const cv::Vec3b* p = view.ptr<cv::Vec3b>(y);
-    float* q = chroma.ptr<float>(y);
-    for (int x = 0; x < view.cols; ++x) {
-      q[x] = static_cast<float>(100.0 * ((p[x][0] - inside.x()) * w.x() + (p[x][1] - inside.y()) * w.y() + (p[x][2] - inside.z()) * w.z()));
-    }
-  }
-  cv::GaussianBlur(chroma, chroma, cv::Size(0, 0), 0.8);
+  // Evaluated only where sampled (bilinear on the colour image): the window of a close shaft is a good
+  // part of the frame. Each sample averages three taps 1 px apart along the border against noise.
+  const float wb = static_cast<float>(100.0 * w.x()), wg = static_cast<float>(100.0 * w.y()), wr = static_cast<float>(100.0 * w.z());
+  const float bias = static_cast<float>(-(inside.x() * 100.0 * w.x() + inside.y() * 100.0 * w.y() + inside.z() * 100.0 * w.z()));
+  auto signal = [&](double x, double y) {
+    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+    if (x0 < 0 || y0 < 0 || x0 + 1 >= view.cols || y0 + 1 >= view.rows) return std::numeric_limits<float>::quiet_NaN();
+    const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
+    auto at = [&](int xx, int yy) {
+      const cv::Vec3b v = view.at<cv::Vec3b>(yy, xx);
+      return wb * v[0] + wg * v[1] + wr * v[2] + bias;
+    };
+    return (1 - ay) * ((1 - ax) * at(x0, y0) + ax * at(x0 + 1, y0)) + ay * ((1 - ax) * at(x0, y0 + 1) + ax * at(x0 + 1, y0 + 1));
+  };
 
   std::array<ImageLine, 2> refined = track.borders;
   for (int k = 0; k < 2; ++k) {
@@ -131,14 +127,18 @@ bool RefineBorders(const cv::Mat& bgr, double scale, const BorderRefineOptions& 
       bool valid = true;
       for (int j = -m; j <= m; ++j) {
         const Eigen::Vector2d p0 = on + (j * step - 0.5) * n, p1 = on + (j * step + 0.5) * n;
-        const float a = Bilinear(chroma, p0.x(), p0.y()), bb = Bilinear(chroma, p1.x(), p1.y());
+        float a = 0, bb = 0;
+        for (int tap = -1; tap <= 1; ++tap) {
+          a += signal(p0.x() + tap * b.dir.x(), p0.y() + tap * b.dir.y());
+          bb += signal(p1.x() + tap * b.dir.x(), p1.y() + tap * b.dir.y());
+        }
         if (std::isnan(a) || std::isnan(bb)) {
           valid = false;
           break;
         }
-        deriv[static_cast<size_t>(j + m)] = bb - a;
-        if (bb - a > best) {
-          best = bb - a;
+        deriv[static_cast<size_t>(j + m)] = (bb - a) / 3;
+        if ((bb - a) / 3 > best) {
+          best = (bb - a) / 3;
           best_j = j;
         }
       }
@@ -193,7 +193,7 @@ bool RefineBorders(const cv::Mat& bgr, double scale, const BorderRefineOptions& 
     for (double v = -0.25 * width; v <= 0.25 * width; v += 1.0) {
       const Eigen::Vector2d q = mid - origin + v * side;
       const Eigen::Vector2d p0 = q + (j * step - 0.5) * down, p1 = q + (j * step + 0.5) * down;
-      const float a = Bilinear(chroma, p0.x(), p0.y()), b = Bilinear(chroma, p1.x(), p1.y());
+      const float a = signal(p0.x(), p0.y()), b = signal(p1.x(), p1.y());
       if (std::isnan(a) || std::isnan(b)) continue;
       sum += b - a;
       ++n;

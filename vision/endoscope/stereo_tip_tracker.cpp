@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <opencv2/imgproc.hpp>
+
 #include "vision/endoscope/shaft_pose_3d.h"
 
 namespace st::vision {
@@ -33,6 +35,7 @@ std::string StereoTipTrackerOptions::Check() const {
   if (!(max_row_diff_fraction > 0)) return "max_row_diff_fraction must be positive";
   if (max_instruments < 1) return "max_instruments must be at least 1";
   if (max_misses < 0) return "max_misses must not be negative";
+  if (!(hough_width_px >= 64)) return "hough_width_px must be at least 64";
   return "";
 }
 
@@ -82,8 +85,22 @@ TrackedFrame StereoTipTracker::track(const cv::Mat& left, const cv::Mat& right) 
     }
     return std::nullopt;
   };
-  const auto left_segments = DetectEdgeSegments(left, options_.pairs);
-  const auto right_segments = DetectEdgeSegments(right, options_.pairs);
+  // Segments on reduced images, in full-image pixels.
+  const int factor = std::max(1, static_cast<int>(std::lround(left.cols / options_.hough_width_px)));
+  auto segments_of = [&](const cv::Mat& image) {
+    if (factor == 1) return DetectEdgeSegments(image, options_.pairs);
+    cv::Mat small;
+    cv::resize(image, small, cv::Size(image.cols / factor, image.rows / factor), 0, 0, cv::INTER_AREA);
+    auto segments = DetectEdgeSegments(small, options_.pairs);
+    const Eigen::Vector2d offset = Eigen::Vector2d::Constant(0.5 * (factor - 1));
+    for (auto& s : segments) {
+      s.a = factor * s.a + offset;
+      s.b = factor * s.b + offset;
+    }
+    return segments;
+  };
+  const auto left_segments = segments_of(left);
+  const auto right_segments = segments_of(right);
   for (size_t i = 0; i < tracks_.size(); ++i) {
     const auto ls = PairSegments(left_segments, left.size(), options_.pairs, tracks_[i].left_tip);
     const auto rs = PairSegments(right_segments, right.size(), options_.pairs, tracks_[i].right_tip);

@@ -20,6 +20,9 @@ namespace st::vision {
 
 struct StereoTipTrackerOptions {
   HoughShaftOptions pairs;
+  // Width of the image the Hough front end runs on, pixels (integer reduction of the input): the pairs
+  // only need to be found there, the sub-pixel refinement on the full image restores the precision.
+  double hough_width_px = 320.0;
   // Left-right match: largest shaft angle difference (degrees) and tip row difference (fraction of the
   // image height, after undistortion; a calibrated endoscope is within a few pixels of rectified).
   double max_angle_diff_deg = 8.0;
