@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "analytics/stats/summary.h"
+#include "vision/geometry/ceiling_pose.h"
 #include "vision/standard_ceiling.h"
 #include "vision/trocar/cross_target.h"
 #include "vision/trocar/trocar_tracker.h"
