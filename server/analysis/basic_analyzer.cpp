@@ -196,6 +196,5 @@ SessionAnalysis BasicSessionAnalyzer::finish(const SessionInfo& session,
   return out;
 }
 
-std::unique_ptr<SessionAnalyzer> MakeDefaultAnalyzer() { return std::make_unique<BasicSessionAnalyzer>(); }
 
 }  // namespace st::server::analysis

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,6 +25,10 @@ struct SessionInfo {
   std::string task;                         // training task name (empty for procedures)
   std::string procedure_type;               // procedure type name (empty for training)
   std::optional<double> expected_duration_s;  // of the procedure type, when known
+  struct CatalogEntry {
+    std::string name, type;
+  };
+  std::map<std::string, CatalogEntry> instruments;  // the instrument catalog by marker code
 };
 
 struct LiveEvent {
@@ -75,7 +80,8 @@ class SessionAnalyzer {
                                  const std::vector<analytics::InstrumentSample>& samples) const = 0;
 };
 
-// The built-in analyzer (occupancy timeline, path metrics, a time-and-path score); see basic_analyzer.h.
+// The service's analyzer: the analytics engine (engine_analyzer.h) on top of the built-in occupancy
+// analysis (basic_analyzer.h).
 std::unique_ptr<SessionAnalyzer> MakeDefaultAnalyzer();
 
 }  // namespace st::server::analysis

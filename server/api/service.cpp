@@ -7,6 +7,10 @@
 #include <cstring>
 #include <iostream>
 
+#include "server/analysis/engine_analyzer.h"
+#include "server/io/cohort_json.h"
+#include "server/io/procedure_model_io.h"
+
 namespace st::server::api {
 
 Service::Service(config::ServiceConfig config, ServiceParts parts)
@@ -19,7 +23,14 @@ Service::Service(config::ServiceConfig config, ServiceParts parts)
     ::close(fd);
   }
   store_ = store::OpenSqliteStore(config_.db_path);
-  analyzer_ = parts.analyzer ? std::move(parts.analyzer) : analysis::MakeDefaultAnalyzer();
+  if (parts.analyzer) {
+    analyzer_ = std::move(parts.analyzer);
+  } else {
+    analysis::EngineAnalyzerOptions engine;
+    for (const auto& [task, file] : config_.cohort_files) engine.cohorts[task] = LoadCohort(file);
+    for (const auto& [type, file] : config_.procedure_model_files) engine.procedure_models[type] = ReadProcedureModel(file);
+    analyzer_ = std::make_unique<analysis::EngineSessionAnalyzer>(std::move(engine));
+  }
   auth_ = std::make_unique<auth::TokenAuthenticator>(*store_);
   std::optional<std::filesystem::path> token_file = parts.token_file;
   const bool memory = config_.db_path == ":memory:";

@@ -6,6 +6,8 @@
 //     runs;
 //  3. 64 rooms x 4 ports at 30 Hz, each port posting 3 samples every 100 ms: achieved rate and the lag
 //     from a batch's due time to its acknowledgement (falling behind shows as a growing lag).
+#include <sys/resource.h>
+
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -29,6 +31,13 @@ std::string Name(const char* prefix, long long n) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%s%lld", prefix, n);
   return buf;
+}
+
+// CPU seconds of this process (server and simulated clients together), user + system.
+double ProcessCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 double SecondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -154,7 +163,8 @@ int BenchService(const std::vector<std::string>& argv) {
   args.option("seconds", "S", "duration of each timed phase", "5")
       .option("dir", "DIR", "scratch folder for the databases (removed afterwards)",
               (std::filesystem::temp_directory_path() / "smart-trocar-bench").string())
-      .option("readers", "N", "concurrent read clients", "50");
+      .option("readers", "N", "concurrent read clients", "50")
+      .option("batch", "N", "samples per ingest post in the throughput phase", "2000");
   args.parse(argv);
   const double seconds = args.get_double("seconds");
   const int readers = static_cast<int>(args.get_int("readers"));
@@ -163,7 +173,8 @@ int BenchService(const std::vector<std::string>& argv) {
   std::filesystem::remove_all(dir);
   nlohmann::json out = {{"bench", "service"}, {"hardware_threads", std::thread::hardware_concurrency()},
                         {"durability", "WAL, synchronous=FULL, ack after commit"}};
-  constexpr int kBatch = 1000;
+  const int kBatch = static_cast<int>(args.get_int("batch"));
+  if (kBatch < 1 || kBatch > 20000) throw st::cli::UsageError("--batch must be 1..20000");
 
   {  // 1. Throughput: HTTP against the store alone.
     Env env = StartService(dir / "ingest");
@@ -186,7 +197,10 @@ int BenchService(const std::vector<std::string>& argv) {
     direct = direct_samples.load();
     const double direct_rate = static_cast<double>(direct) / SecondsSince(t0);
     const auto http_session = env.running_session(*c, room);
+    const double cpu0 = ProcessCpuSeconds();
+    const auto wall0 = Clock::now();
     const double http_rate = HttpIngest(env, http_session, 4, kBatch, seconds, 0);
+    const double cpu_share = (ProcessCpuSeconds() - cpu0) / SecondsSince(wall0);
     const auto stored = store.count_samples(http_session);
     out["ingest"] = {{"batch_samples", kBatch},
                      {"devices", 4},
@@ -194,6 +208,8 @@ int BenchService(const std::vector<std::string>& argv) {
                      {"store_direct_samples_per_s", direct_rate},
                      {"ratio_http_to_direct", http_rate / direct_rate},
                      {"stored_samples", stored},
+                     // Cores this process got while posting (2 = the whole machine): the machine is shared.
+                     {"process_cores_used", cpu_share},
                      {"target_samples_per_s", 100000},
                      {"meets_target", http_rate >= 100000}};
     std::cerr << "bench service: ingest " << http_rate << " samples/s over HTTP\n";
@@ -222,6 +238,7 @@ int BenchService(const std::vector<std::string>& argv) {
     std::vector<std::thread> pool;
     std::atomic<int> errors{0};
     const auto t0 = Clock::now();
+    const double cpu0 = ProcessCpuSeconds();
     for (int k = 0; k < readers; ++k)
       pool.emplace_back([&, k] {
         auto cl = env.client();
@@ -238,6 +255,7 @@ int BenchService(const std::vector<std::string>& argv) {
         }
       });
     for (auto& t : pool) t.join();
+    const double cpu_share = (ProcessCpuSeconds() - cpu0) / SecondsSince(t0);
     done = true;
     ingest.join();
     std::vector<double> m, tl, all;
@@ -253,6 +271,7 @@ int BenchService(const std::vector<std::string>& argv) {
                                  {"reads_per_s", static_cast<double>(all.size()) / seconds},
                                  {"errors", errors.load()},
                                  {"concurrent_ingest_samples_per_s", ingest_rate},
+                                 {"process_cores_used", cpu_share},
                                  {"target_p99_ms", 20},
                                  {"meets_target", all_p.is_object() && all_p["p99_ms"].get<double>() <= 20.0}};
     std::cerr << "bench service: reads p99 " << all_p.value("p99_ms", -1.0) << " ms\n";
@@ -273,6 +292,7 @@ int BenchService(const std::vector<std::string>& argv) {
     std::atomic<long long> samples{0};
     std::atomic<int> errors{0};
     const auto t0 = Clock::now() + std::chrono::milliseconds(200);
+    const double cpu0 = ProcessCpuSeconds();
     std::vector<std::thread> pool;
     for (int k = 0; k < kThreads; ++k)
       pool.emplace_back([&, k] {
@@ -303,6 +323,7 @@ int BenchService(const std::vector<std::string>& argv) {
       });
     for (auto& t : pool) t.join();
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double cpu_share = (ProcessCpuSeconds() - cpu0) / elapsed;
     std::vector<double> lags;
     for (auto& v : lag_ms) lags.insert(lags.end(), v.begin(), v.end());
     const double expected = kRooms * kPorts * 30.0 * std::floor(seconds / kPeriod) * kPeriod;
@@ -314,6 +335,7 @@ int BenchService(const std::vector<std::string>& argv) {
                          {"target_samples_per_s", kRooms * kPorts * 30},
                          {"achieved_samples_per_s", static_cast<double>(samples.load()) / elapsed},
                          {"elapsed_s", elapsed},
+                         {"process_cores_used", cpu_share},
                          {"samples_expected", expected},
                          {"samples_committed", samples.load()},
                          {"errors", errors.load()},

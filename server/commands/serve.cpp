@@ -15,7 +15,7 @@ int Serve(const std::vector<std::string>& argv) {
                      "Serves the HTTP/JSON API, the live event streams, /healthz and /metrics. The first start on a "
                      "new database writes an admin token to admin.token beside it (mode 0600).");
   args.option("config", "FILE", "JSON settings: db, listen, max_json_bytes, max_upload_bytes, http_threads, "
-                                "sse_queue, keep_alive_s")
+                                "sse_queue, keep_alive_s, cohorts {task: cohort.json}, procedure_models {type: model.json}")
       .option("listen", "HOST:PORT", "address to listen on (default 127.0.0.1:8080)")
       .option("db", "FILE", "SQLite database file (default smart-trocar.db)")
       .flag("demo", "run simulated operating rooms through the real pipeline");

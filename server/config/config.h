@@ -3,6 +3,7 @@
 // Thread-safety: plain values and pure functions.
 #pragma once
 #include <filesystem>
+#include <map>
 #include <string>
 
 namespace st::server::config {
@@ -23,6 +24,11 @@ struct ServiceConfig {
   int sse_queue = 256;
   // Seconds an idle keep-alive connection is kept.
   int keep_alive_s = 5;
+  // Skill cohorts by training task (cohort.json of `smart-trocar cohort build`): sessions of these tasks
+  // are scored against them.
+  std::map<std::string, std::string> cohort_files;
+  // Procedure models by procedure type name (server/io/procedure_model_io.h); others use the built-in.
+  std::map<std::string, std::string> procedure_model_files;
   std::string Check() const;
 };
 

@@ -25,6 +25,7 @@ analysis::SessionInfo IngestPipeline::info_of(const store::Session& s) {
   info.id = s.id;
   info.kind = s.kind;
   info.task = s.task.value_or("");
+  for (const auto& i : store_.list_instruments()) info.instruments[i.code] = {i.name, i.type};
   if (s.procedure_type_id) {
     if (const auto type = store_.get_procedure_type(*s.procedure_type_id)) {
       info.procedure_type = type->name;
