@@ -164,7 +164,9 @@ int BenchService(const std::vector<std::string>& argv) {
       .option("dir", "DIR", "scratch folder for the databases (removed afterwards)",
               (std::filesystem::temp_directory_path() / "smart-trocar-bench").string())
       .option("readers", "N", "concurrent read clients", "50")
-      .option("batch", "N", "samples per ingest post in the throughput phase", "2000");
+      .option("batch", "N", "samples per ingest post in the throughput phase", "2000")
+      .option("devices", "N", "concurrent posting devices in the throughput phase", "8")
+      .option("phases", "LIST", "which phases to run: ingest,reads,live", "ingest,reads,live");
   args.parse(argv);
   const double seconds = args.get_double("seconds");
   const int readers = static_cast<int>(args.get_int("readers"));
@@ -175,8 +177,12 @@ int BenchService(const std::vector<std::string>& argv) {
                         {"durability", "WAL, synchronous=FULL, ack after commit"}};
   const int kBatch = static_cast<int>(args.get_int("batch"));
   if (kBatch < 1 || kBatch > 20000) throw st::cli::UsageError("--batch must be 1..20000");
+  const int devices = static_cast<int>(args.get_int("devices"));
+  if (devices < 1 || devices > 256) throw st::cli::UsageError("--devices must be 1..256");
+  const std::string phases = args.get("phases");
+  auto run = [&](const char* phase) { return phases.find(phase) != std::string::npos; };
 
-  {  // 1. Throughput: HTTP against the store alone.
+  if (run("ingest")) {  // 1. Throughput: HTTP against the store alone.
     Env env = StartService(dir / "ingest");
     auto c = env.client();
     const auto room = env.post(*c, "/api/v1/rooms", {{"name", "bench"}})["id"].get<long long>();
@@ -186,7 +192,7 @@ int BenchService(const std::vector<std::string>& argv) {
     const auto t0 = Clock::now();
     std::vector<std::thread> pool;
     std::atomic<long long> direct_samples{0};
-    for (int k = 0; k < 4; ++k)
+    for (int k = 0; k < devices; ++k)
       pool.emplace_back([&, k] {
         for (std::int64_t seq = 0; SecondsSince(t0) < seconds; ++seq) {
           store.commit_batch(BatchRecord(direct_session, Name("D", k), seq, seq * kBatch / 30.0, kBatch));
@@ -199,23 +205,26 @@ int BenchService(const std::vector<std::string>& argv) {
     const auto http_session = env.running_session(*c, room);
     const double cpu0 = ProcessCpuSeconds();
     const auto wall0 = Clock::now();
-    const double http_rate = HttpIngest(env, http_session, 4, kBatch, seconds, 0);
-    const double cpu_share = (ProcessCpuSeconds() - cpu0) / SecondsSince(wall0);
+    const double http_rate = HttpIngest(env, http_session, devices, kBatch, seconds, 0);
+    const double cpu_s = ProcessCpuSeconds() - cpu0;
+    const double cpu_share = cpu_s / SecondsSince(wall0);
     const auto stored = store.count_samples(http_session);
     out["ingest"] = {{"batch_samples", kBatch},
-                     {"devices", 4},
+                     {"devices", devices},
                      {"http_samples_per_s", http_rate},
                      {"store_direct_samples_per_s", direct_rate},
                      {"ratio_http_to_direct", http_rate / direct_rate},
                      {"stored_samples", stored},
                      // Cores this process got while posting (2 = the whole machine): the machine is shared.
                      {"process_cores_used", cpu_share},
+                     // Committed samples per CPU second of this process (server and clients together).
+                     {"http_samples_per_cpu_s", http_rate * SecondsSince(wall0) / cpu_s},
                      {"target_samples_per_s", 100000},
                      {"meets_target", http_rate >= 100000}};
     std::cerr << "bench service: ingest " << http_rate << " samples/s over HTTP\n";
   }
 
-  {  // 2. Read latency under ingest.
+  if (run("reads")) {  // 2. Read latency under ingest.
     Env env = StartService(dir / "reads");
     auto c = env.client();
     const auto room = env.post(*c, "/api/v1/rooms", {{"name", "bench"}})["id"].get<long long>();
@@ -277,7 +286,7 @@ int BenchService(const std::vector<std::string>& argv) {
     std::cerr << "bench service: reads p99 " << all_p.value("p99_ms", -1.0) << " ms\n";
   }
 
-  {  // 3. 64 rooms x 4 ports live at 30 Hz.
+  if (run("live")) {  // 3. 64 rooms x 4 ports live at 30 Hz.
     Env env = StartService(dir / "live");
     auto c = env.client();
     // 64 device threads with 4 streams each: real rooms have one edge device per port, all independent.
@@ -336,6 +345,12 @@ int BenchService(const std::vector<std::string>& argv) {
                          {"achieved_samples_per_s", static_cast<double>(samples.load()) / elapsed},
                          {"elapsed_s", elapsed},
                          {"process_cores_used", cpu_share},
+                         // Cores this process would need for the target rate at the CPU cost measured here
+                         // (an extrapolation: valid only while the cost per sample stays flat).
+                         {"cores_needed_for_target_estimate",
+                          samples.load() > 0 ? cpu_share * (kRooms * kPorts * 30.0) /
+                                                   (static_cast<double>(samples.load()) / elapsed)
+                                             : 0.0},
                          {"samples_expected", expected},
                          {"samples_committed", samples.load()},
                          {"errors", errors.load()},
