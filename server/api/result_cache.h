@@ -22,6 +22,12 @@ struct CachedResult {
 class ResultCache {
  public:
   explicit ResultCache(std::size_t capacity = 512) : capacity_(capacity) {}
+  // The cached result, or nothing (no store access).
+  std::shared_ptr<const CachedResult> peek(store::Id session_id) {
+    std::lock_guard lock(mutex_);
+    auto it = map_.find(session_id);
+    return it == map_.end() ? nullptr : it->second.first;
+  }
   // The cached result, or one built by `load` (nothing when the session has no result yet: not cached).
   template <class Load>
   std::shared_ptr<const CachedResult> get(store::Id session_id, Load load) {

@@ -235,6 +235,10 @@ void AddSessionRoutes(std::vector<Route>& routes, ServiceContext& ctx) {
   routes.push_back({"GET", "/api/v1/sessions/{id}/events", kViewers,
                     [&store](Call& c) { c.reply(200, EventsJson(store, Visible(c, store).id)); }});
   routes.push_back({"GET", "/api/v1/sessions/{id}/timeline", kViewers, [&store, &ctx, cache](Call& c) {
+                      if (const auto hit = cache->peek(c.id())) {  // stopped and read before: no store access
+                        c.require_own(hit->trainee_id);
+                        return ReplyText(c, hit->timeline_body);
+                      }
                       const auto s = Visible(c, store);
                       if (s.state == store::SessionState::kStopped) ReplyText(c, Cached(c, store, *cache)->timeline_body);
                       else c.reply(200, TimelineJson(s, ctx));
