@@ -73,7 +73,7 @@ ServiceConfig LoadConfigFile(const std::filesystem::path& file) {
         (key == "cohorts" ? c.cohort_files : c.procedure_model_files)[name] = f.string();
       }
     } else {
-      fail("is not a setting (cohorts, procedure_models,  (db, listen, max_json_bytes, max_upload_bytes, http_threads, sse_queue, keep_alive_s)");
+      fail("is not a setting (cohorts, procedure_models, db, listen, max_json_bytes, max_upload_bytes, http_threads, sse_queue, keep_alive_s)");
     }
   }
   if (const auto why = c.Check(); !why.empty()) throw std::runtime_error("config file " + file.string() + ": " + why);
