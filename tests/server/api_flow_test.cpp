@@ -114,7 +114,7 @@ TEST_CASE("full flow: create, start, stream samples, stop, read metrics, score a
   CHECK(audit["entries"].size() == 2 + 1 + 1 + 2 * seconds + 1);
 }
 
-TEST_CASE("training sessions show in the trainee's progress; paging returns every session once", "[server][api]") {
+TEST_CASE("training sessions show in the trainee's progress and paging returns every session once", "[server][api]") {
   TestService t;
   const auto room = t.post("/api/v1/rooms", {{"name", "Skills lab"}}).body;
   std::vector<long long> ids;

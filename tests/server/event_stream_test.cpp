@@ -64,7 +64,7 @@ TEST_CASE("room and board event streams deliver the snapshot, then live events o
   CHECK(doc["session"] == id);
 }
 
-TEST_CASE("/healthz and /metrics need no token; /metrics counts committed samples", "[server][live]") {
+TEST_CASE("/healthz and /metrics need no token and /metrics counts committed samples", "[server][live]") {
   TestService t;
   CHECK(t.get("/healthz", "").status == 200);
   const auto room = t.post("/api/v1/rooms", {{"name", "OR"}}).body["id"];

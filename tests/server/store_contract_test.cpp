@@ -62,7 +62,7 @@ TEST_CASE("store: migrations bring a new database to the latest version in one s
   fk.run();
 }
 
-TEST_CASE("store: a batch is committed once; a replay is a duplicate, other content a conflict", "[server][store]") {
+TEST_CASE("store: a batch is committed once, a replay is a duplicate, other content a conflict", "[server][store]") {
   auto s = NewStore();
   const auto session = RunningSession(*s);
   CHECK(s->commit_batch(Batch(session, "P1", 1, 10)) == store::BatchOutcome::kCommitted);
@@ -147,7 +147,7 @@ TEST_CASE("store: rules of the data are std::invalid_argument and write nothing"
   CHECK(s->table_counts() == before);
 }
 
-TEST_CASE("store: tokens are found by hash, revoked once; audit and jobs keep what was written", "[server][store]") {
+TEST_CASE("store: tokens are found by hash and revoked once, audit and jobs keep what was written", "[server][store]") {
   auto s = NewStore();
   store::TokenRecord t;
   t.sha256_hex = std::string(64, 'a');
