@@ -63,8 +63,6 @@ std::string Metrics::exposition() {
   counter("st_ingest_rejected_total", "Ingest batches refused as invalid.", ingest_rejected.load());
   counter("st_ingest_duplicates_total", "Replayed ingest batches (nothing written).", ingest_duplicates.load());
   counter("st_auth_failures_total", "Requests with a missing, unknown or revoked token.", auth_failures.load());
-  counter("st_frames_processed_total", "Camera frames processed by ingest workers.", frames_processed.load());
-  counter("st_frames_dropped_total", "Camera frames dropped by full worker queues.", frames_dropped.load());
   std::lock_guard lock(mutex_);
   out += "# HELP st_http_requests_total HTTP requests by route and status.\n# TYPE st_http_requests_total counter\n";
   for (const auto& [key, n] : requests_)

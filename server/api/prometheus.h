@@ -29,7 +29,7 @@ class LatencyHistogram {
 class Metrics {
  public:
   std::atomic<std::uint64_t> ingest_batches{0}, ingest_samples{0}, ingest_poses{0}, ingest_rejected{0},
-      ingest_duplicates{0}, auth_failures{0}, frames_processed{0}, frames_dropped{0};
+      ingest_duplicates{0}, auth_failures{0};
 
   void count_request(const std::string& route, int status);
   LatencyHistogram& latency(const std::string& route);

@@ -56,6 +56,12 @@ Service::Service(config::ServiceConfig config, ServiceParts parts)
     for (const auto& w : workers_) n += static_cast<double>(w->stats().queue_depth);
     return n;
   });
+  metrics_.gauge("st_camera_frames_processed", "Frames processed by camera workers.", [this] {
+    std::lock_guard lock(workers_mutex_);
+    double n = 0;
+    for (const auto& w : workers_) n += static_cast<double>(w->stats().frames_processed);
+    return n;
+  });
   metrics_.gauge("st_camera_frames_dropped", "Frames dropped by camera workers' full queues.", [this] {
     std::lock_guard lock(workers_mutex_);
     double n = 0;
@@ -95,14 +101,9 @@ void Service::start() {
 void Service::attach_camera(store::Id session_id, const std::string& port, std::unique_ptr<ingest::FrameSource> source,
                             std::unique_ptr<ingest::FrameProcessor> processor, ingest::CameraWorkerOptions options) {
   auto* pipeline = pipeline_.get();
-  auto* metrics = &metrics_;
   auto worker = std::make_unique<ingest::CameraWorker>(
       session_id, port, std::move(source), std::move(processor),
-      [pipeline, metrics](store::IngestBatch b) {
-        metrics->frames_processed += b.samples.size();
-        pipeline->ingest(b);
-      },
-      options);
+      [pipeline](store::IngestBatch b) { pipeline->ingest(b); }, options);
   worker->start();
   std::lock_guard lock(workers_mutex_);
   workers_.push_back(std::move(worker));
