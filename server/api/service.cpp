@@ -7,6 +7,10 @@
 #include <cstring>
 #include <iostream>
 
+#include "server/analysis/engine_analyzer.h"
+#include "server/io/cohort_json.h"
+#include "server/io/procedure_model_io.h"
+
 namespace st::server::api {
 
 Service::Service(config::ServiceConfig config, ServiceParts parts)
@@ -19,7 +23,14 @@ Service::Service(config::ServiceConfig config, ServiceParts parts)
     ::close(fd);
   }
   store_ = store::OpenSqliteStore(config_.db_path);
-  analyzer_ = parts.analyzer ? std::move(parts.analyzer) : analysis::MakeDefaultAnalyzer();
+  if (parts.analyzer) {
+    analyzer_ = std::move(parts.analyzer);
+  } else {
+    analysis::EngineAnalyzerOptions engine;
+    for (const auto& [task, file] : config_.cohort_files) engine.cohorts[task] = LoadCohort(file);
+    for (const auto& [type, file] : config_.procedure_model_files) engine.procedure_models[type] = ReadProcedureModel(file);
+    analyzer_ = std::make_unique<analysis::EngineSessionAnalyzer>(std::move(engine));
+  }
   auth_ = std::make_unique<auth::TokenAuthenticator>(*store_);
   std::optional<std::filesystem::path> token_file = parts.token_file;
   const bool memory = config_.db_path == ":memory:";
@@ -43,6 +54,12 @@ Service::Service(config::ServiceConfig config, ServiceParts parts)
     std::lock_guard lock(workers_mutex_);
     double n = 0;
     for (const auto& w : workers_) n += static_cast<double>(w->stats().queue_depth);
+    return n;
+  });
+  metrics_.gauge("st_camera_frames_processed", "Frames processed by camera workers.", [this] {
+    std::lock_guard lock(workers_mutex_);
+    double n = 0;
+    for (const auto& w : workers_) n += static_cast<double>(w->stats().frames_processed);
     return n;
   });
   metrics_.gauge("st_camera_frames_dropped", "Frames dropped by camera workers' full queues.", [this] {
@@ -84,14 +101,9 @@ void Service::start() {
 void Service::attach_camera(store::Id session_id, const std::string& port, std::unique_ptr<ingest::FrameSource> source,
                             std::unique_ptr<ingest::FrameProcessor> processor, ingest::CameraWorkerOptions options) {
   auto* pipeline = pipeline_.get();
-  auto* metrics = &metrics_;
   auto worker = std::make_unique<ingest::CameraWorker>(
       session_id, port, std::move(source), std::move(processor),
-      [pipeline, metrics](store::IngestBatch b) {
-        metrics->frames_processed += b.samples.size();
-        pipeline->ingest(b);
-      },
-      options);
+      [pipeline](store::IngestBatch b) { pipeline->ingest(b); }, options);
   worker->start();
   std::lock_guard lock(workers_mutex_);
   workers_.push_back(std::move(worker));
