@@ -4,22 +4,25 @@
 #include <random>
 
 #include "analytics/stats/summary.h"
-#include "vision/pose_matchers.h"
+#include "vision/geometry/ceiling_pose.h"
+#include "vision/rig/rig.h"
 #include "vision/trocar/planar_pose.h"
 
 using namespace st::vision;
-using st::testing::CeilingCamera;
-using st::testing::PositionErrorMm;
-using st::testing::RotationErrorDeg;
 
 namespace {
 
-PinholeCamera StandardCamera() {
-  PinholeCamera c = PinholeCamera::FromFieldOfView(640, 480, 70.0 * M_PI / 180.0);
-  c.distortion[0] = -0.22;
-  c.distortion[1] = 0.06;
-  return c;
+Eigen::Isometry3d CeilingCamera(const Eigen::Vector3d& centre, double yaw, double tilt_x, double tilt_y) {
+  return LookingUpPose(centre, yaw, tilt_x, tilt_y);
 }
+double RotationErrorDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) { return RotationErrorRad(a, b) * 180 / M_PI; }
+double PositionErrorMm(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) { return TranslationErrorMm(a, b); }
+
+}  // namespace
+
+namespace {
+
+PinholeCamera StandardCamera() { return StandardTrocarCamera(); }
 
 // Projects room points into the camera; keeps those inside the image, with Gaussian pixel noise.
 std::vector<PlanarCorrespondence> Observe(const std::vector<Eigen::Vector3d>& room_points, const PinholeCamera& camera,
