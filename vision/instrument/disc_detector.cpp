@@ -1,0 +1,368 @@
+// Pipeline and conventions at the top of disc_detector.h.
+#include "vision/instrument/disc_detector.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "vision/colour/palette_match.h"
+#include "vision/poster/palette.h"
+
+namespace st::vision {
+namespace {
+
+constexpr int kCoverageBins = 36;
+
+cv::Vec3d EstimateWhite(const cv::Mat& bgr) {
+  std::vector<cv::Vec3b> px;
+  px.reserve(static_cast<size_t>(bgr.rows / 4 + 1) * static_cast<size_t>(bgr.cols / 4 + 1));
+  for (int v = 0; v < bgr.rows; v += 4)
+    for (int u = 0; u < bgr.cols; u += 4) px.push_back(bgr.at<cv::Vec3b>(v, u));
+  auto brightness = [](const cv::Vec3b& p) { return int(p[0]) + int(p[1]) + int(p[2]); };
+  const size_t top = std::max<size_t>(1, px.size() / 4);
+  std::nth_element(px.begin(), px.begin() + static_cast<std::ptrdiff_t>(top), px.end(),
+                   [&](const cv::Vec3b& a, const cv::Vec3b& b) { return brightness(a) > brightness(b); });
+  cv::Vec3d white;
+  for (int k = 0; k < 3; ++k) {
+    std::vector<int> ch(top);
+    for (size_t i = 0; i < top; ++i) ch[i] = px[i][k];
+    std::nth_element(ch.begin(), ch.begin() + static_cast<std::ptrdiff_t>(top / 2), ch.end());
+    white[k] = std::max(8, ch[top / 2]);
+  }
+  return white;
+}
+
+float Bilinear(const cv::Mat& f, double x, double y) {
+  x = std::clamp(x, 0.0, f.cols - 1.001);
+  y = std::clamp(y, 0.0, f.rows - 1.001);
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
+  const float* r0 = f.ptr<float>(y0);
+  const float* r1 = f.ptr<float>(y0 + 1);
+  return (1 - ay) * ((1 - ax) * r0[x0] + ax * r0[x0 + 1]) + ay * ((1 - ax) * r1[x0] + ax * r1[x0 + 1]);
+}
+
+Eigen::Vector2d RayAt(const cv::Mat& rays, double x, double y) {
+  x = std::clamp(x, 0.0, rays.cols - 1.001);
+  y = std::clamp(y, 0.0, rays.rows - 1.001);
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const double ax = x - x0, ay = y - y0;
+  auto at = [&](int yy, int xx) {
+    const cv::Vec2f r = rays.at<cv::Vec2f>(yy, xx);
+    return Eigen::Vector2d(r[0], r[1]);
+  };
+  return (1 - ay) * ((1 - ax) * at(y0, x0) + ax * at(y0, x0 + 1)) + ay * ((1 - ax) * at(y0 + 1, x0) + ax * at(y0 + 1, x0 + 1));
+}
+
+// The half-level crossing of the face-to-rim fall along p + t dir, t in px from the contour point.
+std::optional<Eigen::Vector2d> RimEdge(const cv::Mat& value, const Eigen::Vector2d& p, const Eigen::Vector2d& dir,
+                                       const DiscDetectorOptions& o) {
+  constexpr double kStep = 0.5, kInside = 2.5;
+  std::vector<float> prof;
+  for (double t = -kInside; t <= o.max_rim_search_px; t += kStep) {
+    const Eigen::Vector2d q = p + t * dir;
+    if (q.x() < 0 || q.y() < 0 || q.x() > value.cols - 1 || q.y() > value.rows - 1) break;
+    prof.push_back(Bilinear(value, q.x(), q.y()));
+  }
+  if (prof.size() < 12) return std::nullopt;
+  const float face = std::max(prof[0], prof[1]);
+  if (face < o.min_value) return std::nullopt;
+  size_t fall = 0;
+  while (fall < prof.size() && prof[fall] > 0.5f * face) ++fall;
+  if (fall >= prof.size() || fall * kStep > 2 * kInside + 3.0) return std::nullopt;  // no fall near the contour
+  float rim = prof[fall];
+  for (size_t i = fall; i < std::min(prof.size(), fall + 8); ++i) rim = std::min(rim, prof[i]);
+  if (rim > o.rim_dark_ratio * face) return std::nullopt;
+  const float level = 0.5f * (face + rim);
+  for (size_t i = 1; i <= fall + 8 && i < prof.size(); ++i) {
+    if (prof[i - 1] >= level && prof[i] < level) {
+      const double t = -kInside + kStep * ((i - 1) + (prof[i - 1] - level) / (prof[i - 1] - prof[i]));
+      return p + t * dir;
+    }
+  }
+  return std::nullopt;
+}
+
+// Distance of p to the ellipse, approximately: the radial miss in the ellipse's own frame times its
+// smaller semi-axis.
+double EllipseDistance(const cv::RotatedRect& e, const cv::Point2f& p) {
+  const double a = 0.5 * e.size.width, b = 0.5 * e.size.height;
+  if (!(a > 1e-9) || !(b > 1e-9)) return 1e30;
+  const double th = e.angle * M_PI / 180.0, dx = p.x - e.center.x, dy = p.y - e.center.y;
+  const double x = std::cos(th) * dx + std::sin(th) * dy, y = -std::sin(th) * dx + std::cos(th) * dy;
+  return std::abs(std::hypot(x / a, y / b) - 1.0) * std::min(a, b);
+}
+
+// The ellipse through most points (the rim's) when some are the shaft's or a hand's edges: RANSAC over
+// five-point fits with a fixed seed, refitted on the inliers within tol.
+cv::RotatedRect RansacEllipse(const std::vector<cv::Point2f>& pts, double tol) {
+  std::mt19937 rng(12345);
+  std::uniform_int_distribution<size_t> pick(0, pts.size() - 1);
+  cv::RotatedRect best = cv::fitEllipse(pts);
+  auto count = [&](const cv::RotatedRect& e) {
+    int n = 0;
+    for (const auto& p : pts) n += EllipseDistance(e, p) < tol;
+    return n;
+  };
+  int best_n = count(best);
+  std::vector<cv::Point2f> sample(5);
+  for (int it = 0; it < 80 && best_n < 0.9 * static_cast<double>(pts.size()); ++it) {
+    for (auto& q : sample) q = pts[pick(rng)];
+    const cv::RotatedRect e = cv::fitEllipse(sample);
+    if (!(e.size.width > 0) || !(e.size.height > 0) || std::max(e.size.width, e.size.height) > 20 * std::min(e.size.width, e.size.height)) continue;
+    if (const int n = count(e); n > best_n) best_n = n, best = e;
+  }
+  std::vector<cv::Point2f> inliers;
+  for (const auto& p : pts)
+    if (EllipseDistance(best, p) < tol) inliers.push_back(p);
+  return inliers.size() >= 6 ? cv::fitEllipse(inliers) : best;
+}
+
+struct Votes {
+  std::array<int, kPaletteSize> count{};
+  std::array<std::vector<cv::Point>, kPaletteSize> pixels;  // a sample of each colour's pixels
+  int area = 0;
+};
+
+}  // namespace
+
+std::string DiscDetectorOptions::Check() const {
+  if (!(min_chroma > 0 && min_chroma < 1)) return "min_chroma must be in (0, 1)";
+  if (!(min_value > 0 && min_value < 1)) return "min_value must be in (0, 1)";
+  if (min_area_px < 20) return "min_area_px must be at least 20";
+  if (max_candidates < 1) return "max_candidates must be at least 1";
+  if (!(max_palette_distance > 0)) return "max_palette_distance must be positive";
+  if (!(min_vote_share > 0 && min_vote_share <= 1)) return "min_vote_share must be in (0, 1]";
+  if (!(min_second_colour_share > 0 && min_second_colour_share < 0.5)) return "min_second_colour_share must be in (0, 0.5)";
+  if (!(rim_dark_ratio > 0 && rim_dark_ratio < 1)) return "rim_dark_ratio must be in (0, 1)";
+  if (!(max_rim_search_px > 2)) return "max_rim_search_px must exceed 2";
+  if (!(min_rim_coverage > 0 && min_rim_coverage <= 1)) return "min_rim_coverage must be in (0, 1]";
+  if (!(max_rms_px > 0)) return "max_rms_px must be positive";
+  if (!(rim_width_mm >= 0)) return "rim_width_mm must not be negative";
+  return pose.Check();
+}
+
+DiscDetector::DiscDetector(PinholeCamera camera, Eigen::Isometry3d trocar_from_camera, InstrumentCatalog catalog,
+                           DiscDetectorOptions options)
+    : camera_(std::move(camera)), trocar_from_camera_(trocar_from_camera), catalog_(std::move(catalog)), options_(options) {
+  if (const std::string e = camera_.Check(); !e.empty()) throw std::invalid_argument("disc detector camera: " + e);
+  if (catalog_.instruments.empty()) throw std::invalid_argument("disc detector: the instrument catalog is empty");
+  if (const std::string e = options_.Check(); !e.empty()) throw std::invalid_argument("disc detector options: " + e);
+  rays_.create(camera_.height, camera_.width, CV_32FC2);
+  for (int v = 0; v < camera_.height; ++v)
+    for (int u = 0; u < camera_.width; ++u) {
+      const Eigen::Vector2d n = camera_.undistort_to_normalized(Eigen::Vector2d(u, v));
+      rays_.at<cv::Vec2f>(v, u) = cv::Vec2f(static_cast<float>(n.x()), static_cast<float>(n.y()));
+    }
+}
+
+DiscObservation DiscDetector::Detect(const cv::Mat& bgr) const {
+  if (bgr.type() != CV_8UC3 || bgr.cols != camera_.width || bgr.rows != camera_.height)
+    throw std::invalid_argument("disc detector: the frame must be 8-bit BGR of the camera's size");
+  const DiscDetectorOptions& o = options_;
+  const cv::Vec3d white = EstimateWhite(bgr);
+  const float gb = static_cast<float>(1.0 / white[0]), gg = static_cast<float>(1.0 / white[1]), gr = static_cast<float>(1.0 / white[2]);
+
+  cv::Mat value(bgr.size(), CV_32F), mask(bgr.size(), CV_8U);
+  for (int v = 0; v < bgr.rows; ++v) {
+    const cv::Vec3b* in = bgr.ptr<cv::Vec3b>(v);
+    float* val = value.ptr<float>(v);
+    std::uint8_t* m = mask.ptr<std::uint8_t>(v);
+    for (int u = 0; u < bgr.cols; ++u) {
+      const float b = in[u][0] * gb, g = in[u][1] * gg, r = in[u][2] * gr;
+      const float mx = std::max({b, g, r}), mn = std::min({b, g, r});
+      val[u] = mx;
+      m[u] = mx > o.min_value && mx - mn > o.min_chroma * mx ? 255 : 0;
+    }
+  }
+  // Two complementary halves mix to grey along the split line, cutting the disc in two; a closing of
+  // 1 px bridges it (the black rim, wider than that at 200 mm, still separates the disc from its surroundings).
+  cv::Mat closed, labels, stats, centroids;
+  cv::morphologyEx(mask, closed, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
+  const int n = cv::connectedComponentsWithStats(closed, labels, stats, centroids, 8, CV_32S);
+  std::vector<int> order;
+  for (int k = 1; k < n; ++k)
+    if (stats.at<int>(k, cv::CC_STAT_AREA) >= o.min_area_px) order.push_back(k);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return stats.at<int>(a, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA); });
+  if (order.size() > static_cast<size_t>(o.max_candidates)) order.resize(static_cast<size_t>(o.max_candidates));
+
+  std::array<std::array<double, 3>, kPaletteSize> palette_chroma;
+  for (int i = 0; i < kPaletteSize; ++i) {
+    const auto& rgb = PaletteAt(i).rgb;
+    palette_chroma[static_cast<size_t>(i)] = WhiteBalancedChromaticity(cv::Vec3d(rgb[2], rgb[1], rgb[0]), cv::Vec3d(255, 255, 255));
+  }
+  const Eigen::Isometry3d camera_from_trocar = trocar_from_camera_.inverse();
+
+  DiscObservation best;
+  for (const int k : order) {
+    const cv::Rect box(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP), stats.at<int>(k, cv::CC_STAT_WIDTH),
+                       stats.at<int>(k, cv::CC_STAT_HEIGHT));
+    // 2. Colour votes.
+    Votes votes;
+    for (int v = box.y; v < box.y + box.height; ++v) {
+      const int* lab = labels.ptr<int>(v);
+      const cv::Vec3b* in = bgr.ptr<cv::Vec3b>(v);
+      for (int u = box.x; u < box.x + box.width; ++u) {
+        if (lab[u] != k) continue;
+        ++votes.area;
+        if (!mask.at<std::uint8_t>(v, u)) continue;
+        const auto c = WhiteBalancedChromaticity(cv::Vec3d(in[u][0], in[u][1], in[u][2]), white);
+        int best_i = -1;
+        double best_d = o.max_palette_distance;
+        for (int i = 0; i < kPaletteSize; ++i) {
+          const auto& p = palette_chroma[static_cast<size_t>(i)];
+          const double d = std::hypot(c[0] - p[0], c[1] - p[1], c[2] - p[2]);
+          if (d < best_d) best_d = d, best_i = i;
+        }
+        if (best_i < 0) continue;
+        ++votes.count[static_cast<size_t>(best_i)];
+        if (((u ^ v) & 1) == 0) votes.pixels[static_cast<size_t>(best_i)].emplace_back(u, v);
+      }
+    }
+    std::array<int, kPaletteSize> idx{0, 1, 2, 3, 4, 5};
+    std::sort(idx.begin(), idx.end(), [&](int a, int b) { return votes.count[static_cast<size_t>(a)] > votes.count[static_cast<size_t>(b)]; });
+    const int top = votes.count[static_cast<size_t>(idx[0])], second = votes.count[static_cast<size_t>(idx[1])];
+    const int total = std::accumulate(votes.count.begin(), votes.count.end(), 0);
+    if (top == 0 || top + second < o.min_vote_share * votes.area) continue;
+    const bool two = second >= o.min_second_colour_share * total;
+    const int c0 = two ? std::min(idx[0], idx[1]) : idx[0], c1 = two ? std::max(idx[0], idx[1]) : idx[0];
+    const std::optional<CatalogInstrument> instrument = catalog_.find(c0, c1);
+    if (!instrument) continue;
+    const double edge_radius = instrument->marker_radius_mm - o.rim_width_mm;
+
+    // 3. Rim edge points along rays from the component's centre.
+    cv::Mat roi = (labels(box) == k);
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(roi, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, box.tl());
+    if (contours.empty()) continue;
+    const auto& contour = *std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); });
+    const size_t step = std::max<size_t>(1, contour.size() / 400);
+    std::vector<Eigen::Vector2d> edges_px, rays;
+    // Edges along rays from a centre: first the component's centroid, then (second pass) the fitted
+    // disc centre, whose rays meet the rim squarely even when a hand or the shaft skews the centroid.
+    auto extract = [&](const Eigen::Vector2d& centre) {
+      edges_px.clear();
+      rays.clear();
+      for (size_t i = 0; i < contour.size(); i += step) {
+        const Eigen::Vector2d p(contour[i].x, contour[i].y);
+        const Eigen::Vector2d d = p - centre;
+        if (d.norm() < 3) continue;
+        if (p.x() < 1 || p.y() < 1 || p.x() > bgr.cols - 2 || p.y() > bgr.rows - 2) continue;  // cut by the image border
+        if (const auto e = RimEdge(value, p, d.normalized(), o)) {
+          edges_px.push_back(*e);
+          rays.push_back(RayAt(rays_, e->x(), e->y()));
+        }
+      }
+    };
+    std::optional<DiscPoseFit> fit;
+    Eigen::Vector2d centre(centroids.at<double>(k, 0), centroids.at<double>(k, 1));
+    for (int pass = 0; pass < 2; ++pass) {
+      extract(centre);
+      if (rays.size() < 12) break;
+      // 4. Pose, from the ellipse of the rim in normalised coordinates.
+      std::vector<cv::Point2f> scaled;
+      for (const auto& r : rays) scaled.emplace_back(static_cast<float>(1000 * r.x()), static_cast<float>(1000 * r.y()));
+      const cv::RotatedRect ellipse = RansacEllipse(scaled, 1.5e3 / camera_.fx);
+      const double semi_major = 0.5e-3 * std::max(ellipse.size.width, ellipse.size.height);
+      if (!(semi_major > 1e-4)) break;
+      const Eigen::Vector3d init = Eigen::Vector3d(1e-3 * ellipse.center.x, 1e-3 * ellipse.center.y, 1.0) * (edge_radius / semi_major);
+      const auto pass_fit = FitDiscPose(rays, edge_radius, camera_from_trocar, init, camera_.fx, o.pose);
+      if (!pass_fit) break;
+      fit = pass_fit;
+      const Eigen::Vector3d u_t = Eigen::Vector3d(std::tan(fit->tilt_x_rad), std::tan(fit->tilt_y_rad), 1.0).normalized();
+      const Eigen::Vector3d c = camera_from_trocar * (fit->s_mm * u_t);
+      if (c.z() < 1) break;
+      centre = camera_.project(c);
+    }
+    if (!fit || fit->rms_px > o.max_rms_px) continue;
+
+    DiscObservation obs;
+    obs.present = true;
+    obs.colour0 = c0;
+    obs.colour1 = c1;
+    obs.instrument = instrument;
+    obs.tilt_x_rad = fit->tilt_x_rad;
+    obs.tilt_y_rad = fit->tilt_y_rad;
+    const Eigen::Vector3d u = Eigen::Vector3d(std::tan(fit->tilt_x_rad), std::tan(fit->tilt_y_rad), 1.0).normalized();
+    obs.axis_u_in_trocar = u;
+    obs.tilt_deg = std::acos(std::clamp(u.z(), -1.0, 1.0)) * 180.0 / M_PI;
+    obs.disc_centre_in_trocar = fit->s_mm * u;
+    obs.insertion_mm = instrument->marker_to_tip_mm - fit->s_mm;
+    obs.tip_in_trocar = -obs.insertion_mm * u;
+    const Eigen::Vector3d c_cam = camera_from_trocar * obs.disc_centre_in_trocar;
+    const Eigen::Vector3d u_cam = camera_from_trocar.linear() * u;
+    obs.disc_centre_px = camera_.project(c_cam);
+    obs.rms_px = fit->rms_px;
+    std::array<bool, kCoverageBins> bins{};
+    for (size_t i = 0; i < rays.size(); ++i) {
+      if (!fit->inlier[i]) continue;
+      const Eigen::Vector2d d = edges_px[i] - obs.disc_centre_px;
+      const int b = static_cast<int>(std::floor((std::atan2(d.y(), d.x()) + M_PI) / (2 * M_PI) * kCoverageBins));
+      bins[static_cast<size_t>(std::clamp(b, 0, kCoverageBins - 1))] = true;
+    }
+    obs.rim_coverage = static_cast<double>(std::count(bins.begin(), bins.end(), true)) / kCoverageBins;
+    if (obs.rim_coverage < o.min_rim_coverage) continue;
+    // 5. Roll from the two halves on the disc plane.
+    if (two) {
+      const Eigen::Vector3d x_cam = camera_from_trocar.linear() * Eigen::Vector3d::UnitX();
+      const Eigen::Vector3d e0 = (x_cam - x_cam.dot(u_cam) * u_cam).normalized(), e1 = u_cam.cross(e0);
+      // Angles of the two colours' pixels about the centre on the disc plane; the roll is the split
+      // direction misclassifying the fewest of them (robust to a half partly hidden by the shaft or a hand).
+      std::vector<std::pair<double, bool>> angles;  // (angle from e0, in half 0)
+      for (const int colour : {c0, c1}) {
+        const auto& pts = votes.pixels[static_cast<size_t>(colour)];
+        const size_t stride = std::max<size_t>(1, pts.size() / 800);
+        for (size_t j = 0; j < pts.size(); j += stride) {
+          const cv::Vec2f r = rays_.at<cv::Vec2f>(pts[j].y, pts[j].x);
+          const Eigen::Vector3d ray(r[0], r[1], 1.0);
+          const double den = ray.dot(u_cam);
+          if (std::abs(den) < 1e-9) continue;
+          const Eigen::Vector3d q = ray * (c_cam.dot(u_cam) / den) - c_cam;
+          if (q.norm() > instrument->marker_radius_mm || q.norm() < 0.15 * instrument->marker_radius_mm) continue;
+          angles.emplace_back(std::atan2(q.dot(e1), q.dot(e0)), colour == c0);
+        }
+      }
+      auto errors = [&](double roll) {
+        int e = 0;
+        for (const auto& [a, half0] : angles) e += (std::cos(a - roll) > 0) != half0;
+        return e;
+      };
+      if (angles.size() >= 20) {
+        double best_roll = 0;
+        int best_e = 1 << 30;
+        for (int j = 0; j < 360; ++j) {
+          const double roll = -M_PI + j * (2 * M_PI / 360);
+          if (const int e = errors(roll); e < best_e) best_e = e, best_roll = roll;
+        }
+        // The middle of the run of fine steps around it with the fewest errors.
+        double lo = best_roll, hi = best_roll;
+        int fine_best = best_e;
+        for (int j = -40; j <= 40; ++j) {
+          const double roll = best_roll + j * (M_PI / 180 / 20);
+          const int e = errors(roll);
+          if (e < fine_best) fine_best = e, lo = hi = roll;
+          else if (e == fine_best) hi = roll;
+        }
+        obs.roll_rad = std::remainder(0.5 * (lo + hi), 2 * M_PI);
+      }
+    }
+    const double purity = static_cast<double>(top + (two ? second : 0)) / std::max(1, votes.area);
+    obs.confidence = std::clamp(obs.rim_coverage / 0.7, 0.0, 1.0) * std::clamp(purity, 0.0, 1.0) *
+                     std::exp(-obs.rms_px / std::max(o.max_rms_px, 1e-6));
+    if (obs.confidence > best.confidence) best = obs;
+  }
+  return best;
+}
+
+Eigen::Vector3d TipInRoom(const Eigen::Isometry3d& room_from_camera, const Eigen::Isometry3d& trocar_from_camera,
+                          const Eigen::Vector3d& tip_in_trocar) {
+  return room_from_camera * (trocar_from_camera.inverse() * tip_in_trocar);
+}
+
+}  // namespace st::vision

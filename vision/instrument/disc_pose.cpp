@@ -1,0 +1,111 @@
+// Maths at the top of disc_pose.h.
+#include "vision/instrument/disc_pose.h"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace st::vision {
+namespace {
+
+struct RimResidual {
+  RimResidual(const Eigen::Vector2d& n, double r, const Eigen::Matrix3d& rot, const Eigen::Vector3d& t, double scale)
+      : n_(n), r_(r), rot_(rot), t_(t), scale_(scale) {}
+  template <typename T>
+  bool operator()(const T* p, T* residual) const {
+    using std::sqrt;
+    using std::tan;
+    const T ux = tan(p[0]), uy = tan(p[1]);
+    const T norm = sqrt(ux * ux + uy * uy + T(1));
+    const Eigen::Matrix<T, 3, 1> u_t(ux / norm, uy / norm, T(1) / norm);
+    const Eigen::Matrix<T, 3, 1> u = rot_.cast<T>() * u_t;
+    const Eigen::Matrix<T, 3, 1> c = rot_.cast<T>() * (u_t * p[2]) + t_.cast<T>();
+    const Eigen::Matrix<T, 3, 1> n(T(n_.x()), T(n_.y()), T(1));
+    const T depth = c.dot(u) / n.dot(u);
+    const Eigen::Matrix<T, 3, 1> q = n * depth - c;
+    residual[0] = (sqrt(q.squaredNorm() + T(1e-12)) - T(r_)) * T(scale_);
+    return true;
+  }
+  Eigen::Vector2d n_;
+  double r_;
+  Eigen::Matrix3d rot_;
+  Eigen::Vector3d t_;
+  double scale_;
+};
+
+void Solve(const std::vector<Eigen::Vector2d>& rays, const std::vector<bool>& use, double r, const Eigen::Isometry3d& cft,
+           double scale, const DiscPoseOptions& o, double* p, bool robust) {
+  ceres::Problem problem;
+  for (size_t i = 0; i < rays.size(); ++i) {
+    if (!use[i]) continue;
+    auto* cost = new ceres::AutoDiffCostFunction<RimResidual, 1, 3>(new RimResidual(rays[i], r, cft.linear(), cft.translation(), scale));
+    problem.AddResidualBlock(cost, robust ? new ceres::CauchyLoss(o.loss_scale_px) : nullptr, p);
+  }
+  problem.SetParameterLowerBound(p, 0, -o.max_tilt_rad);
+  problem.SetParameterUpperBound(p, 0, o.max_tilt_rad);
+  problem.SetParameterLowerBound(p, 1, -o.max_tilt_rad);
+  problem.SetParameterUpperBound(p, 1, o.max_tilt_rad);
+  problem.SetParameterLowerBound(p, 2, 1.0);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = o.max_iterations;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+}
+
+}  // namespace
+
+std::string DiscPoseOptions::Check() const {
+  if (!(max_tilt_rad > 0 && max_tilt_rad < 1.2)) return "max_tilt_rad must be in (0, 1.2)";
+  if (!(loss_scale_px > 0)) return "loss_scale_px must be positive";
+  if (!(outlier_px > 0)) return "outlier_px must be positive";
+  if (max_iterations < 1) return "max_iterations must be at least 1";
+  return "";
+}
+
+std::optional<DiscPoseFit> FitDiscPose(const std::vector<Eigen::Vector2d>& rim_rays, double edge_radius_mm,
+                                       const Eigen::Isometry3d& camera_from_trocar,
+                                       const Eigen::Vector3d& init_centre_in_camera, double focal_px,
+                                       const DiscPoseOptions& options) {
+  if (const std::string e = options.Check(); !e.empty()) throw std::invalid_argument("disc pose options: " + e);
+  if (rim_rays.size() < 8 || !(edge_radius_mm > 0) || !(init_centre_in_camera.z() > 1)) return std::nullopt;
+  const Eigen::Vector3d c_t = camera_from_trocar.inverse() * init_centre_in_camera;
+  if (!(c_t.z() > 1)) return std::nullopt;
+  double p[3] = {std::clamp(std::atan2(c_t.x(), c_t.z()), -options.max_tilt_rad, options.max_tilt_rad),
+                 std::clamp(std::atan2(c_t.y(), c_t.z()), -options.max_tilt_rad, options.max_tilt_rad), c_t.norm()};
+  const double scale = focal_px / init_centre_in_camera.z();
+  std::vector<bool> use(rim_rays.size(), true);
+  Solve(rim_rays, use, edge_radius_mm, camera_from_trocar, scale, options, p, true);
+  DiscPoseFit fit;
+  const Eigen::Matrix3d rot = camera_from_trocar.linear();
+  auto residual = [&](size_t i) {
+    RimResidual r(rim_rays[i], edge_radius_mm, rot, camera_from_trocar.translation(), scale);
+    double out = 0;
+    r(p, &out);
+    return out;
+  };
+  for (size_t i = 0; i < rim_rays.size(); ++i) use[i] = std::abs(residual(i)) < options.outlier_px;
+  if (std::count(use.begin(), use.end(), true) < 8) return std::nullopt;
+  Solve(rim_rays, use, edge_radius_mm, camera_from_trocar, scale, options, p, false);
+  double sum2 = 0;
+  fit.inlier.assign(rim_rays.size(), false);
+  for (size_t i = 0; i < rim_rays.size(); ++i) {
+    const double r = residual(i);
+    if (std::abs(r) < options.outlier_px) {
+      fit.inlier[i] = true;
+      ++fit.inliers;
+      sum2 += r * r;
+    }
+  }
+  if (fit.inliers < 8 || !std::isfinite(p[2])) return std::nullopt;
+  fit.tilt_x_rad = p[0];
+  fit.tilt_y_rad = p[1];
+  fit.s_mm = p[2];
+  fit.rms_px = std::sqrt(sum2 / fit.inliers);
+  return fit;
+}
+
+}  // namespace st::vision
