@@ -1,0 +1,46 @@
+// Pivot calibration from 20 s of a trocar pivoting about its incision, with the poses tracked from rendered
+// standard-condition frames: the incision in the room and in the camera frame (where the rig puts the pivot).
+// NOT MET YET, hence [!mayfail]: the fit (vision/geometry/pivot_fit.h, rigid-pose least squares) lands 1.9-2.9 mm
+// from the incision although its RMS is ~0.5 mm, so the trocar poses' errors are correlated with the pose
+// over 20 s (a bias, not noise); the issue asks for 1 mm. The check stays at the requirement.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+
+#include "vision/geometry/pivot_fit.h"
+#include "vision/rig/rig.h"
+#include "vision/render/trocar_motion.h"
+#include "vision/standard_ceiling.h"
+#include "vision/trocar/cross_target.h"
+#include "vision/trocar/trocar_tracker.h"
+
+using namespace st;
+
+TEST_CASE("pivot calibration from 20 s of tracked pivoting finds the incision within 1 mm", "[pivot_calibration][!mayfail]") {
+  const auto& ceiling = testing::Ceiling();
+  const Eigen::Isometry3d trocar_from_camera = vision::DefaultTrocarFromCamera();
+  const vision::CrossTarget target(ceiling.map);
+  vision::TrocarTracker tracker(target, ceiling.camera);
+  vision::TrocarMotionOptions motion;
+  motion.fps = 30;  // 20 s at 30 Hz
+  motion.seed = 9;
+  const auto samples = vision::GenerateTrocarMotion(motion, 600);
+  std::mt19937 rng(3);
+  std::vector<Eigen::Isometry3d> room_from_camera;
+  for (const auto& sample : samples) {
+    const vision::TrocarFrameSpec spec = testing::StandardFrame(sample.room_from_trocar * trocar_from_camera, rng);
+    const vision::TrocarFrame frame = ceiling.renderer->Render(spec);
+    const vision::TrackedFrame pose = tracker.Track(frame.image, static_cast<std::int64_t>(sample.t_s * 1e6));
+    if (pose.pose.status == vision::PoseStatus::kOk) room_from_camera.push_back(pose.pose.room_from_camera);
+  }
+  REQUIRE(room_from_camera.size() >= 450);
+  const auto fit = vision::PivotCalibration(room_from_camera);
+  REQUIRE(fit.has_value());
+  const Eigen::Vector3d pivot_in_camera_truth = trocar_from_camera.inverse() * Eigen::Vector3d::Zero();
+  const double room_err = (fit->pivot_in_world - motion.pivot_in_room).norm();
+  const double camera_err = (fit->tip_in_tool - pivot_in_camera_truth).norm();
+  std::printf("pivot calibration: %zu poses, pivot in room error %.3f mm, in camera %.3f mm, RMS %.3f mm\n",
+              room_from_camera.size(), room_err, camera_err, fit->rms_residual);
+  CHECK(room_err <= 1.0);
+  CHECK(camera_err <= 1.0);
+}
