@@ -15,6 +15,7 @@
 
 #include "server/cli/args.h"
 #include "server/cli/registry.h"
+#include "server/track/trocar_tracking.h"
 #include "vision/endoscope/frangi_tracker.h"
 #include "vision/endoscope/stereo_tip_tracker.h"
 
@@ -159,9 +160,32 @@ int TrackEndoscope(const st::cli::Args& args) {
   return 0;
 }
 
+int TrackTrocar(const st::cli::Args& args) {
+  st::server::TrocarTrackingJob job;
+  if (!args.has("camera") || !args.has("out")) throw st::cli::UsageError("trocar tracking needs --camera CAM and --out FILE");
+  job.camera = args.get("camera");
+  job.out = args.get("out");
+  if (const auto p = args.get_optional("poster")) job.poster = *p;
+  if (const auto a = args.get_optional("aruco-area")) job.aruco_area = *a;
+  if (const auto v = args.get_optional("video")) job.video = *v;
+  if (const auto f = args.get_optional("frames")) job.frames = *f;
+  if (const auto r = args.get_optional("rig")) job.rig = *r;
+  if (const auto c = args.get_optional("catalog")) job.catalog = *c;
+  if (const auto t = args.get_optional("tools")) job.tools = *t;
+  job.fps = args.get_double("fps");
+  if (!(job.fps > 0)) throw st::cli::UsageError("--fps must be positive");
+  const st::server::TrocarTrackingSummary s = st::server::RunTrocarTracking(job);
+  std::cerr << "smart-trocar track: " << s.frames << " frames, " << s.valid << " with a pose -> " << job.out.string();
+  if (job.tools) std::cerr << "; " << s.instrument_frames << " with an instrument -> " << job.tools->string();
+  std::cerr << "\n";
+  return 0;
+}
+
 int Track(const std::vector<std::string>& argv) {
   st::cli::Args args(
-      "smart-trocar track --endoscope --camera CAM [--stereo STEREO_CAM] (--video FILE | --frames DIR) --out endo.csv",
+      "smart-trocar track --endoscope --camera CAM [--stereo STEREO_CAM] (--video FILE | --frames DIR) --out endo.csv\n"
+      "       smart-trocar track --camera CAM (--poster MAP | --aruco-area WxH) (--video FILE | --frames DIR) --out poses.csv "
+      "[--rig RIG --catalog CATALOG --tools tools.csv]",
       std::string("Tracks instruments frame by frame. --endoscope: markerless instruments in laparoscope video, "
                   "monocular (Frangi shaft edges, 3D from the shaft radius) or with --stereo (Hough line pairs, "
                   "tip triangulated). STEREO_CAM holds the right camera (camera-file keys) and R, T of "
@@ -172,9 +196,14 @@ int Track(const std::vector<std::string>& argv) {
           kEndoColumns +
           "\ntip/border/axis in pixels of the (left) image, axis_d* the unit image direction from tip to handle; "
           "tip_*_mm and axis_d*_cam in the left camera frame (mm, x right, y down, z forward), empty when "
-          "not determined; right_tip_* for stereo. Trocar tracking (--poster) is not in this build.");
+          "not determined; right_tip_* for stereo. Without --endoscope: the trocar camera's pose from the ceiling "
+          "target into the pose CSV, and with --rig/--catalog/--tools the disc marker into the tool CSV.");
   args.flag("endoscope", "track instruments in laparoscope video")
-      .option("poster", "MAP", "trocar mode: the poster map (not available in this build)")
+      .option("poster", "MAP", "trocar mode: the poster map")
+      .option("aruco-area", "WxH", "trocar mode: an ArUco grid board for that area (mm) instead of a poster")
+      .option("rig", "RIG", "trocar mode: rig.json (port, trocar_from_camera) for instruments")
+      .option("catalog", "CATALOG", "trocar mode: instruments.json")
+      .option("tools", "FILE", "trocar mode: the tool CSV (DESIGN.md), with --rig and --catalog")
       .option("camera", "CAM", "camera file (the left camera for stereo)")
       .option("stereo", "STEREO_CAM", "right camera and extrinsics: stereo tracking")
       .option("video", "FILE", "input video")
@@ -183,9 +212,7 @@ int Track(const std::vector<std::string>& argv) {
       .option("shaft-diameter-mm", "MM", "instrument shaft diameter, monocular 3D", "5")
       .option("out", "FILE", "output CSV");
   args.parse(argv);
-  if (!args.is_set("endoscope")) {
-    throw st::cli::UsageError("trocar tracking needs --poster and is not available in this build; use --endoscope");
-  }
+  if (!args.is_set("endoscope")) return TrackTrocar(args);
   if (!args.has("camera")) throw st::cli::UsageError("--endoscope needs --camera CAM");
   if (!args.has("out")) throw st::cli::UsageError("--endoscope needs --out FILE");
   return TrackEndoscope(args);

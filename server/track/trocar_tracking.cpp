@@ -6,6 +6,8 @@
 
 #include "server/io/frame_source.h"
 #include "server/io/pose_csv.h"
+#include "server/io/tool_csv.h"
+#include "server/track/tool_tracking.h"
 #include "vision/camera/camera_model.h"
 #include "vision/poster/poster_map.h"
 #include "vision/trocar/aruco_target.h"
@@ -46,14 +48,30 @@ TrocarTrackingSummary RunTrocarTracking(const TrocarTrackingJob& job) {
   vision::TrocarTrackerOptions options;
   options.tracking_mode = job.tracking_mode;
   vision::TrocarTracker tracker(*target, camera, options);
+  if (job.tools.has_value() != job.rig.has_value() || job.tools.has_value() != job.catalog.has_value())
+    throw std::invalid_argument("instrument tracking needs all of --rig, --catalog and --tools");
+  std::optional<ToolTracking> tools;
+  if (job.tools) {
+    const vision::Rig rig = vision::LoadRig(*job.rig);
+    if (rig.camera.width != camera.width || rig.camera.height != camera.height)
+      throw std::invalid_argument(job.rig->string() + ": its camera is not the size of " + job.camera.string());
+    tools.emplace(rig, vision::LoadInstrumentCatalog(*job.catalog));
+  }
   auto source = job.video ? FrameSource::Video(*job.video, job.fps) : FrameSource::Folder(*job.frames, job.fps);
 
   const std::filesystem::path tmp = job.out.string() + ".partial";
+  const std::filesystem::path tools_tmp = job.tools ? std::filesystem::path(job.tools->string() + ".partial") : std::filesystem::path();
   TrocarTrackingSummary summary;
   {
     std::ofstream out(tmp);
     if (!out) throw std::invalid_argument(job.out.string() + ": cannot be written");
     WritePoseCsvHeader(out);
+    std::ofstream tools_out;
+    if (tools) {
+      tools_out.open(tools_tmp);
+      if (!tools_out) throw std::invalid_argument(job.tools->string() + ": cannot be written");
+      WriteToolCsvHeader(tools_out);
+    }
     try {
       while (auto frame = source->Next()) {
         if (frame->image.cols != camera.width || frame->image.rows != camera.height)
@@ -71,15 +89,27 @@ TrocarTrackingSummary RunTrocarTracking(const TrocarTrackingJob& job) {
         WritePoseCsvRow(out, row);
         ++summary.frames;
         summary.valid += row.valid;
+        if (tools) {
+          const ToolRow tool = tools->Row(frame->index, frame->t_us, frame->image,
+                                          row.valid ? std::optional<Eigen::Isometry3d>(row.room_from_camera) : std::nullopt);
+          WriteToolCsvRow(tools_out, tool);
+          summary.instrument_frames += tool.sample.present();
+        }
       }
     } catch (...) {
       out.close();
       std::filesystem::remove(tmp);
+      if (tools) {
+        tools_out.close();
+        std::filesystem::remove(tools_tmp);
+      }
       throw;
     }
     if (!out.flush()) throw std::invalid_argument(job.out.string() + ": write failed");
+    if (tools && !tools_out.flush()) throw std::invalid_argument(job.tools->string() + ": write failed");
   }
   std::filesystem::rename(tmp, job.out);
+  if (tools) std::filesystem::rename(tools_tmp, *job.tools);
   return summary;
 }
 

@@ -16,11 +16,15 @@ struct TrocarTrackingJob {
   double fps = 30.0;
   bool tracking_mode = true;
   std::filesystem::path out;  // pose CSV
+  // Instruments: with tools, the disc marker of each frame is read into the tool CSV (DESIGN.md) using the
+  // rig (port, trocar_from_camera) and the instrument catalog; all three or none.
+  std::optional<std::filesystem::path> rig, catalog, tools;
 };
 
 struct TrocarTrackingSummary {
   long long frames = 0;
   long long valid = 0;
+  long long instrument_frames = 0;  // frames with an instrument read (tools only)
 };
 
 // Throws std::invalid_argument with a one-line message for bad inputs (unreadable frame, frame size
