@@ -214,11 +214,11 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr) const {
         if (!mask.at<std::uint8_t>(v, u)) continue;
         const auto c = WhiteBalancedChromaticity(cv::Vec3d(in[u][0], in[u][1], in[u][2]), white);
         int best_i = -1;
-        double best_d = o.max_palette_distance;
+        double best_d2 = o.max_palette_distance * o.max_palette_distance;
         for (int i = 0; i < kPaletteSize; ++i) {
           const auto& p = palette_chroma[static_cast<size_t>(i)];
-          const double d = std::hypot(c[0] - p[0], c[1] - p[1], c[2] - p[2]);
-          if (d < best_d) best_d = d, best_i = i;
+          const double d2 = (c[0] - p[0]) * (c[0] - p[0]) + (c[1] - p[1]) * (c[1] - p[1]) + (c[2] - p[2]) * (c[2] - p[2]);
+          if (d2 < best_d2) best_d2 = d2, best_i = i;
         }
         if (best_i < 0) continue;
         ++votes.count[static_cast<size_t>(best_i)];
@@ -314,7 +314,11 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr) const {
       const Eigen::Vector3d e0 = (x_cam - x_cam.dot(u_cam) * u_cam).normalized(), e1 = u_cam.cross(e0);
       // Angles of the two colours' pixels about the centre on the disc plane; the roll is the split
       // direction misclassifying the fewest of them (robust to a half partly hidden by the shaft or a hand).
-      std::vector<std::pair<double, bool>> angles;  // (angle from e0, in half 0)
+      struct Seen {
+        double cos_a, sin_a;  // of the pixel's angle from e0
+        bool half0;
+      };
+      std::vector<Seen> angles;
       for (const int colour : {c0, c1}) {
         const auto& pts = votes.pixels[static_cast<size_t>(colour)];
         const size_t stride = std::max<size_t>(1, pts.size() / 800);
@@ -325,12 +329,14 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr) const {
           if (std::abs(den) < 1e-9) continue;
           const Eigen::Vector3d q = ray * (c_cam.dot(u_cam) / den) - c_cam;
           if (q.norm() > instrument->marker_radius_mm || q.norm() < 0.15 * instrument->marker_radius_mm) continue;
-          angles.emplace_back(std::atan2(q.dot(e1), q.dot(e0)), colour == c0);
+          const double a = std::atan2(q.dot(e1), q.dot(e0));
+          angles.push_back({std::cos(a), std::sin(a), colour == c0});
         }
       }
       auto errors = [&](double roll) {
+        const double cr = std::cos(roll), sr = std::sin(roll);
         int e = 0;
-        for (const auto& [a, half0] : angles) e += (std::cos(a - roll) > 0) != half0;
+        for (const Seen& p : angles) e += (p.cos_a * cr + p.sin_a * sr > 0) != p.half0;  // cos(a - roll) > 0
         return e;
       };
       if (angles.size() >= 20) {
