@@ -161,29 +161,32 @@ int TrackEndoscope(const st::cli::Args& args) {
 }
 
 int TrackTrocar(const st::cli::Args& args) {
-  if (!args.has("camera")) throw st::cli::UsageError("trocar mode needs --camera CAM");
-  if (!args.has("out")) throw st::cli::UsageError("trocar mode needs --out FILE");
-  if (!args.has("poster") && !args.has("aruco-area"))
-    throw st::cli::UsageError("trocar mode needs --poster MAP (or --aruco-area WxH); --endoscope for laparoscope video");
   st::server::TrocarTrackingJob job;
+  if (!args.has("camera") || !args.has("out")) throw st::cli::UsageError("trocar tracking needs --camera CAM and --out FILE");
   job.camera = args.get("camera");
-  if (auto p = args.get_optional("poster")) job.poster = *p;
-  job.aruco_area = args.get_optional("aruco-area");
-  if (auto v = args.get_optional("video")) job.video = *v;
-  if (auto f = args.get_optional("frames")) job.frames = *f;
-  job.fps = args.get_double("fps");
-  job.tracking_mode = !args.is_set("full-detection");
   job.out = args.get("out");
-  const auto summary = st::server::RunTrocarTracking(job);
-  std::cerr << "smart-trocar track: " << summary.valid << " of " << summary.frames << " frames with a pose -> "
-            << job.out.string() << "\n";
+  if (const auto p = args.get_optional("poster")) job.poster = *p;
+  if (const auto a = args.get_optional("aruco-area")) job.aruco_area = *a;
+  if (const auto v = args.get_optional("video")) job.video = *v;
+  if (const auto f = args.get_optional("frames")) job.frames = *f;
+  if (const auto r = args.get_optional("rig")) job.rig = *r;
+  if (const auto c = args.get_optional("catalog")) job.catalog = *c;
+  if (const auto t = args.get_optional("tools")) job.tools = *t;
+  job.fps = args.get_double("fps");
+  if (!(job.fps > 0)) throw st::cli::UsageError("--fps must be positive");
+  job.tracking_mode = !args.is_set("full-detection");
+  const st::server::TrocarTrackingSummary s = st::server::RunTrocarTracking(job);
+  std::cerr << "smart-trocar track: " << s.frames << " frames, " << s.valid << " with a pose -> " << job.out.string();
+  if (job.tools) std::cerr << "; " << s.instrument_frames << " with an instrument -> " << job.tools->string();
+  std::cerr << "\n";
   return 0;
 }
 
 int Track(const std::vector<std::string>& argv) {
   st::cli::Args args(
-      "smart-trocar track --camera CAM (--poster MAP | --aruco-area WxH) (--video FILE | --frames DIR) --out poses.csv\n"
-      "       smart-trocar track --endoscope --camera CAM [--stereo STEREO_CAM] (--video FILE | --frames DIR) --out endo.csv",
+      "smart-trocar track --endoscope --camera CAM [--stereo STEREO_CAM] (--video FILE | --frames DIR) --out endo.csv\n"
+      "       smart-trocar track --camera CAM (--poster MAP | --aruco-area WxH) (--video FILE | --frames DIR) --out poses.csv "
+      "[--rig RIG --catalog CATALOG --tools tools.csv]",
       std::string("Tracks instruments frame by frame. --endoscope: markerless instruments in laparoscope video, "
                   "monocular (Frangi shaft edges, 3D from the shaft radius) or with --stereo (Hough line pairs, "
                   "tip triangulated). STEREO_CAM holds the right camera (camera-file keys) and R, T of "
@@ -197,10 +200,14 @@ int Track(const std::vector<std::string>& argv) {
           "not determined; right_tip_* for stereo.\n"
           "Without --endoscope: trocar mode, the camera's pose in the room from the ceiling poster (--poster) or an "
           "ArUco board (--aruco-area), written as the pose CSV frame,t_s,valid,x_mm,y_mm,z_mm,qw,qx,qy,qz,rms_px,points "
-          "(room_from_camera; valid=0 where no pose was found).");
+          "(room_from_camera; valid=0 where no pose was found); with --rig/--catalog/--tools also the disc marker "
+          "into the tool CSV of DESIGN.md.");
   args.flag("endoscope", "track instruments in laparoscope video")
-      .option("poster", "MAP", "trocar mode: the ceiling poster map (poster.json)")
-      .option("aruco-area", "WxH", "trocar mode: an ArUco grid board designed for this area (mm) instead of a poster")
+      .option("poster", "MAP", "trocar mode: the poster map")
+      .option("aruco-area", "WxH", "trocar mode: an ArUco grid board for that area (mm) instead of a poster")
+      .option("rig", "RIG", "trocar mode: rig.json (port, trocar_from_camera) for instruments")
+      .option("catalog", "CATALOG", "trocar mode: instruments.json")
+      .option("tools", "FILE", "trocar mode: the tool CSV (DESIGN.md), with --rig and --catalog")
       .flag("full-detection", "trocar mode: detect over the whole image every frame (no tracking mode)")
       .option("camera", "CAM", "camera file (the left camera for stereo)")
       .option("stereo", "STEREO_CAM", "right camera and extrinsics: stereo tracking")
