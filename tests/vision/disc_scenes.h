@@ -47,7 +47,7 @@ inline vision::InstrumentState RandomInstrumentState(std::mt19937& rng, const vi
 inline vision::TrocarFrameSpec RandomDiscFrame(std::mt19937& rng, const vision::CatalogInstrument* ins,
                                                const DiscSceneOptions& o = {}) {
   std::uniform_real_distribution<double> unit(0, 1), angle(-M_PI, M_PI), kelvin(3000, 6500);
-  vision::TrocarFrameSpec spec = StandardFrame(RandomStandardPose(rng), rng);
+  vision::TrocarFrameSpec spec = vision::StandardFrameSpec(vision::RandomStandardPose(rng), rng);
   spec.imaging.colour_temperature_k = kelvin(rng);
   spec.trocar_from_camera = vision::DefaultTrocarFromCamera();
   if (ins == nullptr) return spec;

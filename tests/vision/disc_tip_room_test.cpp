@@ -35,7 +35,7 @@ TEST_CASE("tip in the room end to end under standard conditions", "[disc][room]"
     vision::TrocarTracker tracker(target, ceiling.camera);
     const auto samples = vision::GenerateTrocarMotion(motion, 45);
     for (const auto& sample : samples) {
-      vision::TrocarFrameSpec spec = testing::StandardFrame(sample.room_from_trocar * trocar_from_camera, rng);
+      vision::TrocarFrameSpec spec = vision::StandardFrameSpec(sample.room_from_trocar * trocar_from_camera, rng);
       spec.imaging.colour_temperature_k = std::uniform_real_distribution<double>(3000, 6500)(rng);
       spec.trocar_from_camera = trocar_from_camera;
       spec.instrument = sample.instrument;

@@ -28,7 +28,7 @@ TEST_CASE("pivot calibration from 20 s of tracked pivoting finds the incision wi
   std::mt19937 rng(3);
   std::vector<Eigen::Isometry3d> room_from_camera;
   for (const auto& sample : samples) {
-    const vision::TrocarFrameSpec spec = testing::StandardFrame(sample.room_from_trocar * trocar_from_camera, rng);
+    const vision::TrocarFrameSpec spec = vision::StandardFrameSpec(sample.room_from_trocar * trocar_from_camera, rng);
     const vision::TrocarFrame frame = ceiling.renderer->Render(spec);
     const vision::TrackedFrame pose = tracker.Track(frame.image, static_cast<std::int64_t>(sample.t_s * 1e6));
     if (pose.pose.status == vision::PoseStatus::kOk) room_from_camera.push_back(pose.pose.room_from_camera);
