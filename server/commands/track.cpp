@@ -15,6 +15,7 @@
 
 #include "server/cli/args.h"
 #include "server/cli/registry.h"
+#include "server/io/frame_source.h"
 #include "server/track/trocar_tracking.h"
 #include "vision/endoscope/frangi_tracker.h"
 #include "vision/endoscope/stereo_tip_tracker.h"
@@ -27,46 +28,6 @@ constexpr const char* kEndoColumns =
     "frame,t_s,track_id,tip_x_px,tip_y_px,axis_dx,axis_dy,"
     "border0_x_px,border0_y_px,border0_dx,border0_dy,border1_x_px,border1_y_px,border1_dx,border1_dy,confidence,"
     "tip_x_mm,tip_y_mm,tip_z_mm,axis_dx_cam,axis_dy_cam,axis_dz_cam,right_tip_x_px,right_tip_y_px";
-
-// Frames of a video file or of a folder (image files in lexicographic order).
-class FrameSource {
- public:
-  static std::unique_ptr<FrameSource> Open(const std::optional<std::string>& video, const std::optional<std::string>& frames) {
-    auto s = std::make_unique<FrameSource>();
-    if (video) {
-      if (!fs::exists(*video)) throw std::invalid_argument("no such video file: " + *video);
-      if (!s->capture_.open(*video)) throw std::invalid_argument("cannot open video " + *video);
-    } else {
-      if (!fs::is_directory(*frames)) throw std::invalid_argument("no such frames folder: " + *frames);
-      for (const auto& e : fs::directory_iterator(*frames)) {
-        std::string ext = e.path().extension().string();
-        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-        if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff") {
-          s->files_.push_back(e.path());
-        }
-      }
-      std::sort(s->files_.begin(), s->files_.end());
-      if (s->files_.empty()) throw std::invalid_argument("no image files in " + *frames);
-    }
-    return s;
-  }
-  // False at the end.
-  bool next(cv::Mat& image) {
-    if (!files_.empty()) {
-      if (index_ >= files_.size()) return false;
-      const fs::path& f = files_[index_++];
-      image = cv::imread(f.string(), cv::IMREAD_COLOR);
-      if (image.empty()) throw std::invalid_argument("cannot read frame " + f.string());
-      return true;
-    }
-    return capture_.read(image) && !image.empty();
-  }
-
- private:
-  cv::VideoCapture capture_;
-  std::vector<fs::path> files_;
-  size_t index_ = 0;
-};
 
 std::string Num(double v, int precision) {
   std::ostringstream s;
@@ -125,15 +86,15 @@ int TrackEndoscope(const st::cli::Args& args) {
     options.shaft_radius_mm = 0.5 * diameter;
     tracker = std::make_unique<st::vision::FrangiTracker>(options);
   }
-  auto source = FrameSource::Open(video, frames);
+  auto source = video ? st::server::FrameSource::Video(*video, fps) : st::server::FrameSource::Folder(*frames, fps);
   const fs::path out_path = args.get("out");
   const fs::path tmp = out_path.string() + ".tmp";
   std::ofstream out(tmp);
   if (!out) throw std::invalid_argument("cannot write " + tmp.string());
   out << kEndoColumns << "\n";
-  cv::Mat image;
   long long frame = 0;
-  for (; source->next(image); ++frame) {
+  for (; auto next = source->Next(); ++frame) {
+    const cv::Mat& image = next->image;
     cv::Mat left = image, right;
     if (stereo) {
       if (image.cols != 2 * camera.width || image.rows != camera.height) {

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "server/io/pose_csv.h"
 #include "server/run_cli.h"
@@ -16,7 +17,8 @@ namespace {
 
 fs::path SimulatedTrocarSequence() {
   static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / "st_track_trocar_test";
+    // One folder per process: ctest runs the cases of this file in parallel processes.
+    const fs::path d = fs::temp_directory_path() / ("st_track_trocar_test_" + std::to_string(getpid()));
     fs::remove_all(d);
     const auto run = RunCli("simulate --scene trocar --frames 12 --seed 3 --out " + d.string());
     INFO(run.out);
