@@ -1,5 +1,6 @@
 #include "vision/trocar/cross_target.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -218,13 +219,13 @@ std::vector<DetectedCross> CrossTarget::TrackCrosses(const cv::Mat& image, const
     int id;
     std::array<Eigen::Vector2d, 12> corners;
     Eigen::Vector2d centre;
+    Eigen::AlignedBox2d bounds;  // of the projected corners, px
   };
   std::vector<Candidate> candidates;
   const double margin = options_.edges.search_px + 3.0;
   for (const auto& cross : map_.crosses) {
-    Candidate c{cross.id, {}, Eigen::Vector2d::Zero()};
+    Candidate c{cross.id, {}, Eigen::Vector2d::Zero(), {}};
     bool inside = true;
-    double min_x = 1e9, max_x = -1e9, min_y = 1e9, max_y = -1e9;
     for (int i = 0; i < 12 && inside; ++i) {
       const Eigen::Vector3d p = camera_from_room * silhouettes_[cross.id][i];
       if (p.z() <= 1.0) {
@@ -234,13 +235,10 @@ std::vector<DetectedCross> CrossTarget::TrackCrosses(const cv::Mat& image, const
       c.corners[i] = camera.project(p);
       const auto& q = c.corners[i];
       inside = q.x() >= margin && q.y() >= margin && q.x() <= image.cols - 1 - margin && q.y() <= image.rows - 1 - margin;
-      min_x = std::min(min_x, q.x());
-      max_x = std::max(max_x, q.x());
-      min_y = std::min(min_y, q.y());
-      max_y = std::max(max_y, q.y());
+      c.bounds.extend(q);
       c.centre += q / 12.0;
     }
-    if (!inside || std::max(max_x - min_x, max_y - min_y) < options_.min_span_px) continue;
+    if (!inside || c.bounds.sizes().maxCoeff() < options_.min_span_px) continue;
     candidates.push_back(c);
   }
   // Spread the crosses used over the view: farthest-point order from the one nearest the image centre.
@@ -272,16 +270,10 @@ std::vector<DetectedCross> CrossTarget::TrackCrosses(const cv::Mat& image, const
   for (const std::size_t i : order) {
     if (static_cast<int>(found.size()) >= options_.max_tracked_crosses) break;
     const Candidate& c = candidates[i];
-    double min_x = 1e9, max_x = -1e9, min_y = 1e9, max_y = -1e9;
-    for (const auto& q : c.corners) {
-      min_x = std::min(min_x, q.x());
-      max_x = std::max(max_x, q.x());
-      min_y = std::min(min_y, q.y());
-      max_y = std::max(max_y, q.y());
-    }
     const int pad = static_cast<int>(std::ceil(margin));
-    const cv::Rect roi = cv::Rect(static_cast<int>(min_x) - pad, static_cast<int>(min_y) - pad,
-                                  static_cast<int>(max_x - min_x) + 2 * pad + 2, static_cast<int>(max_y - min_y) + 2 * pad + 2) &
+    const Eigen::Vector2d lo = c.bounds.min(), size = c.bounds.sizes();
+    const cv::Rect roi = cv::Rect(static_cast<int>(lo.x()) - pad, static_cast<int>(lo.y()) - pad,
+                                  static_cast<int>(size.x()) + 2 * pad + 2, static_cast<int>(size.y()) + 2 * pad + 2) &
                          cv::Rect(0, 0, image.cols, image.rows);
     MinChannel(image(roi), minc);
     std::array<Eigen::Vector2d, 12> local;

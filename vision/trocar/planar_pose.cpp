@@ -118,7 +118,6 @@ struct Candidate {
   double angle_axis[3];
   double centre_mm[3];
   double cost = 0;        // total, including the prior
-  double data_cost = 0;   // reprojection part only
   bool ok = false;
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   double rms_px = 0;
@@ -184,8 +183,6 @@ void Refine(Candidate& c, const std::vector<PlanarCorrespondence>& points, const
     }
   }
   c.cost = summary.final_cost;
-  eval.apply_loss_function = true;
-  problem.Evaluate(eval, &c.data_cost, nullptr, nullptr, nullptr);
   c.inliers = inliers;
   c.rms_px = inliers > 0 ? std::sqrt(ss_inliers / inliers) : std::sqrt(ss / std::max<std::size_t>(1, residuals.size() / 2));
   // J^T J from the sparse Jacobian (rows: residuals, columns: 3 rotation + 3 centre).
