@@ -25,10 +25,14 @@ namespace st::server::api {
   X(kDuplicateBatch, 409, "duplicate_batch",                                                       \
     "this batch was committed before; nothing was written (safe to treat as acknowledged)")       \
   X(kSeqConflict, 409, "seq_conflict", "this port and seq were committed with different content") \
+  X(kTooManyRequests, 429, "too_many_requests",                                                   \
+    "too many failed authentications from this address; retry after the Retry-After seconds")     \
   X(kTooLarge, 413, "too_large", "the body is over the limit")                                     \
   X(kUnsupportedMedia, 415, "unsupported_media_type", "the body must be application/json")        \
   X(kNotReady, 409, "not_ready", "the result is not computed yet (the session has not stopped)")  \
   X(kNotImplemented, 501, "not_implemented", "this format is not available in this build")          \
+  X(kStorageFull, 507, "storage_full",                                                              \
+    "the database disk is full; nothing of this request was written (retry once space is freed)") \
   X(kInternal, 500, "internal", "the server failed; the request may not have been applied")       \
   X(kUnavailable, 503, "unavailable", "the server is shutting down")
 

@@ -25,14 +25,22 @@ std::string ToRegex(const std::string& path) {
   return out;
 }
 
-void SecurityHeaders(httplib::Response& res) {
-  res.set_header("X-Content-Type-Options", "nosniff");
-  res.set_header("X-Frame-Options", "DENY");
-  res.set_header("Content-Security-Policy", "default-src 'none'; frame-ancestors 'none'");
-  res.set_header("Cache-Control", "no-store");
-}
-
 }  // namespace
+
+void SetSecurityHeaders(const httplib::Request& req, httplib::Response& res) {
+  // set_header appends; a header set twice (handler and post-routing) would be sent twice.
+  auto set = [&res](const char* name, const char* value) {
+    if (!res.has_header(name)) res.set_header(name, value);
+  };
+  set("Content-Security-Policy",
+      "default-src 'self'; img-src 'self' data:; style-src 'self'; script-src 'self'; connect-src 'self'; "
+      "frame-ancestors 'none'");
+  set("X-Content-Type-Options", "nosniff");
+  set("X-Frame-Options", "DENY");
+  set("Referrer-Policy", "no-referrer");
+  const bool static_file = req.path.rfind("/api/", 0) != 0 && req.path != "/healthz" && req.path != "/metrics";
+  if (!static_file || res.status >= 400) set("Cache-Control", "no-store");
+}
 
 void SendError(httplib::Response& res, const ApiError& error) {
   res.status = error.status();
@@ -99,18 +107,36 @@ void Call::reply(int status, const nlohmann::json& body) {
 
 Router::Router(std::vector<Route> routes, auth::TokenAuthenticator& auth, store::Store& store, Metrics& metrics,
                RouterOptions options)
-    : routes_(std::move(routes)), auth_(auth), store_(store), metrics_(metrics), options_(options) {}
+    : routes_(std::move(routes)),
+      auth_(auth),
+      store_(store),
+      metrics_(metrics),
+      options_(options),
+      limiter_(options.auth_limits) {}
 
 void Router::handle(const Route& route, const httplib::Request& req, httplib::Response& res) {
   const auto t0 = std::chrono::steady_clock::now();
-  SecurityHeaders(res);
+  SetSecurityHeaders(req, res);
   std::optional<auth::Principal> who;
   try {
     if (route.roles) {
-      who = auth_.authenticate(req.get_header_value("Authorization"));
+      if (const int wait_s = limiter_.retry_after_s(req.remote_addr); wait_s > 0) {
+        res.set_header("Retry-After", std::to_string(wait_s));
+        throw ApiError(ErrorCode::kTooManyRequests);
+      }
+      const std::string authorization = req.get_header_value("Authorization");
+      who = auth_.authenticate(authorization);
       if (!who) {
         metrics_.auth_failures++;
         res.set_header("WWW-Authenticate", "Bearer");
+        // Only a credential that was sent and refused counts: a page loading without its token is no
+        // guess, and must not lock the board's address out.
+        if (!authorization.empty()) {
+          if (const int wait_s = limiter_.record_failure(req.remote_addr); wait_s > 0) {
+            res.set_header("Retry-After", std::to_string(wait_s));
+            throw ApiError(ErrorCode::kTooManyRequests);
+          }
+        }
         throw ApiError(ErrorCode::kUnauthorized);
       }
       if (!route.roles->has(who->role))
@@ -132,6 +158,10 @@ void Router::handle(const Route& route, const httplib::Request& req, httplib::Re
   } catch (const std::invalid_argument& e) {
     // The store refused a write that breaks a rule of the data (duplicate name, unknown reference).
     SendError(res, ApiError(ErrorCode::kConflict, "", e.what()));
+  } catch (const store::StoreError& e) {
+    std::cerr << "smart-trocar serve: " << route.method << " " << route.path << " failed: " << e.what() << "\n";
+    const bool full = (e.code() & 0xff) == SQLITE_FULL;
+    SendError(res, ApiError(full ? ErrorCode::kStorageFull : ErrorCode::kInternal));
   } catch (const std::exception& e) {
     std::cerr << "smart-trocar serve: " << route.method << " " << route.path << " failed: " << e.what() << "\n";
     SendError(res, ApiError(ErrorCode::kInternal));
@@ -152,14 +182,16 @@ void Router::mount(httplib::Server& server) {
   }
   // httplib answers unknown paths (404) and over-limit bodies (413) itself; give them catalogue bodies.
   // httplib calls this for every status >= 400, ours included: only fill responses that have no body.
-  server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+  server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    SetSecurityHeaders(req, res);
     if (!res.body.empty()) return;
-    SecurityHeaders(res);
     if (res.status == 413) SendError(res, ApiError(ErrorCode::kTooLarge));
     else if (res.status == 404) SendError(res, ApiError(ErrorCode::kNotFound, "", "no such route"));
     else if (res.status == 405) SendError(res, ApiError(ErrorCode::kMethodNotAllowed));
     else SendError(res, ApiError(res.status >= 500 ? ErrorCode::kInternal : ErrorCode::kBadJson));
   });
+  // Every response, static files included, whatever answered it.
+  server.set_post_routing_handler(SetSecurityHeaders);
 }
 
 }  // namespace st::server::api

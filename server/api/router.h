@@ -19,6 +19,7 @@
 
 #include "server/api/errors.h"
 #include "server/api/prometheus.h"
+#include "server/auth/rate_limiter.h"
 #include "server/auth/roles.h"
 #include "server/auth/tokens.h"
 #include "server/store/store.h"
@@ -69,13 +70,21 @@ struct Route {
 
 struct RouterOptions {
   std::size_t max_json_bytes = 8u << 20;  // largest JSON body; an ingest batch of 20000 samples is ~4 MB
+  // Failed authentications (a token sent and refused) per client address before 429s.
+  auth::AuthRateLimiterOptions auth_limits;
 };
+
+// The security headers of every response (API, static files, errors): a Content-Security-Policy that
+// allows only this origin's scripts, styles and connections (and data: images for the report charts),
+// no MIME sniffing, no framing, no referrer; API responses are never cached (they carry patient-room
+// data and are authorised per token).
+void SetSecurityHeaders(const httplib::Request& req, httplib::Response& res);
 
 class Router {
  public:
   Router(std::vector<Route> routes, auth::TokenAuthenticator& auth, store::Store& store, Metrics& metrics,
          RouterOptions options);
-  // Registers every route and the catalogue's 404/413 bodies on the server.
+  // Registers every route, the catalogue's 404/413 bodies and the security headers on the server.
   void mount(httplib::Server& server);
   const std::vector<Route>& routes() const { return routes_; }
 
@@ -86,6 +95,7 @@ class Router {
   store::Store& store_;
   Metrics& metrics_;
   RouterOptions options_;
+  auth::AuthRateLimiter limiter_;
 };
 
 // Writes an ApiError as the response.

@@ -44,6 +44,9 @@ Service::Service(config::ServiceConfig config, ServiceParts parts)
                                                                 [this] { return stopping_.load(); }});
   RouterOptions router_options;
   router_options.max_json_bytes = config_.max_json_bytes;
+  router_options.auth_limits.max_failures = config_.auth_max_failures;
+  router_options.auth_limits.window_s = config_.auth_window_s;
+  router_options.auth_limits.lockout_s = config_.auth_lockout_s;
   router_ = std::make_unique<Router>(ApiRoutes(*context_), *auth_, *store_, metrics_, router_options);
 
   metrics_.gauge("st_event_stream_clients", "Connected Server-Sent-Event clients.",
@@ -73,12 +76,23 @@ Service::Service(config::ServiceConfig config, ServiceParts parts)
 Service::~Service() { shutdown(); }
 
 std::string Service::base_url() const {
-  return "http://" + config::ParseListen(config_.listen).host + ":" + std::to_string(port_);
+  return std::string(config_.tls() ? "https://" : "http://") + config::ParseListen(config_.listen).host + ":" + std::to_string(port_);
 }
 
 void Service::start() {
   const auto address = config::ParseListen(config_.listen);
-  http_ = std::make_unique<httplib::Server>();
+  if (config_.tls()) {
+    // Debian's cpp-httplib is built with CPPHTTPLIB_OPENSSL_SUPPORT against the system OpenSSL.
+    for (const auto& f : {config_.tls_cert, config_.tls_key})
+      if (!std::filesystem::is_regular_file(f)) throw std::runtime_error("TLS file " + f + " is not readable");
+    auto tls = std::make_unique<httplib::SSLServer>(config_.tls_cert.c_str(), config_.tls_key.c_str());
+    if (!tls->is_valid())
+      throw std::runtime_error("cannot use TLS certificate " + config_.tls_cert + " with key " + config_.tls_key +
+                               " (not PEM, or the key does not match)");
+    http_ = std::move(tls);
+  } else {
+    http_ = std::make_unique<httplib::Server>();
+  }
   const int threads = config_.http_threads;
   http_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
   http_->set_payload_max_length(config_.max_upload_bytes);
@@ -104,6 +118,8 @@ void Service::attach_camera(store::Id session_id, const std::string& port, std::
   auto worker = std::make_unique<ingest::CameraWorker>(
       session_id, port, std::move(source), std::move(processor),
       [pipeline](store::IngestBatch b) { pipeline->ingest(b); }, options);
+  // Source faults are marked in the session's timeline as gap / gap_end events.
+  worker->set_event_sink([store = store_.get()](store::Event e) { store->add_events({e}); });
   worker->start();
   std::lock_guard lock(workers_mutex_);
   workers_.push_back(std::move(worker));

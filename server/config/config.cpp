@@ -19,6 +19,10 @@ std::string ServiceConfig::Check() const {
   if (http_threads < 4 || http_threads > 4096) return "http_threads must be within 4..4096";
   if (sse_queue < 1) return "sse_queue must be >= 1";
   if (keep_alive_s < 1) return "keep_alive_s must be >= 1";
+  if (tls_cert.empty() != tls_key.empty()) return "tls_cert and tls_key must be given together";
+  if (auth_max_failures < 1) return "auth_max_failures must be >= 1";
+  if (auth_window_s < 1) return "auth_window_s must be >= 1";
+  if (auth_lockout_s < 1) return "auth_lockout_s must be >= 1";
   return "";
 }
 
@@ -51,7 +55,11 @@ ServiceConfig LoadConfigFile(const std::filesystem::path& file) {
   }
   if (!j.is_object()) throw std::runtime_error("config file " + file.string() + " must hold a JSON object");
   ServiceConfig c;
-  for (const auto& [key, v] : j.items()) {
+  for (const auto& item : j.items()) {
+    // Named copies, not a structured binding: the lambda below captures the key (clang 14, which builds
+    // the fuzz targets, cannot capture bindings).
+    const std::string key = item.key();
+    const nlohmann::json& v = item.value();
     auto fail = [&](const std::string& what) {
       throw std::runtime_error("config file " + file.string() + ": '" + key + "' " + what);
     };
@@ -61,9 +69,21 @@ ServiceConfig LoadConfigFile(const std::filesystem::path& file) {
     } else if (key == "max_json_bytes" || key == "max_upload_bytes") {
       if (!v.is_number_unsigned()) fail("must be a positive integer");
       (key == "max_json_bytes" ? c.max_json_bytes : c.max_upload_bytes) = v.get<std::size_t>();
-    } else if (key == "http_threads" || key == "sse_queue" || key == "keep_alive_s") {
+    } else if (key == "http_threads" || key == "sse_queue" || key == "keep_alive_s" || key == "auth_max_failures" ||
+               key == "auth_window_s" || key == "auth_lockout_s") {
       if (!v.is_number_integer()) fail("must be an integer");
-      (key == "http_threads" ? c.http_threads : key == "sse_queue" ? c.sse_queue : c.keep_alive_s) = v.get<int>();
+      int& field = key == "http_threads"        ? c.http_threads
+                   : key == "sse_queue"         ? c.sse_queue
+                   : key == "keep_alive_s"      ? c.keep_alive_s
+                   : key == "auth_max_failures" ? c.auth_max_failures
+                   : key == "auth_window_s"     ? c.auth_window_s
+                                                : c.auth_lockout_s;
+      field = v.get<int>();
+    } else if (key == "tls_cert" || key == "tls_key") {
+      if (!v.is_string() || v.get<std::string>().empty()) fail("must be a file path");
+      std::filesystem::path f = v.get<std::string>();
+      if (f.is_relative()) f = file.parent_path() / f;
+      (key == "tls_cert" ? c.tls_cert : c.tls_key) = f.string();
     } else if (key == "cohorts" || key == "procedure_models") {
       if (!v.is_object()) fail("must be an object of name -> file");
       for (const auto& [name, file_v] : v.items()) {
@@ -73,7 +93,8 @@ ServiceConfig LoadConfigFile(const std::filesystem::path& file) {
         (key == "cohorts" ? c.cohort_files : c.procedure_model_files)[name] = f.string();
       }
     } else {
-      fail("is not a setting (cohorts, procedure_models, db, listen, max_json_bytes, max_upload_bytes, http_threads, sse_queue, keep_alive_s)");
+      fail("is not a setting (cohorts, procedure_models, db, listen, max_json_bytes, max_upload_bytes, http_threads, sse_queue, "
+           "keep_alive_s, tls_cert, tls_key, auth_max_failures, auth_window_s, auth_lockout_s)");
     }
   }
   if (const auto why = c.Check(); !why.empty()) throw std::runtime_error("config file " + file.string() + ": " + why);

@@ -29,6 +29,16 @@ struct ServiceConfig {
   std::map<std::string, std::string> cohort_files;
   // Procedure models by procedure type name (server/io/procedure_model_io.h); others use the built-in.
   std::map<std::string, std::string> procedure_model_files;
+  // HTTPS through OpenSSL: PEM certificate (chain) and private key files. Both or neither; with neither
+  // the service speaks plain HTTP (loopback, or behind a TLS-terminating proxy).
+  std::string tls_cert;
+  std::string tls_key;
+  // Failed authentications per client address within auth_window_s before the address gets 429 for
+  // auth_lockout_s (server/auth/rate_limiter.h).
+  int auth_max_failures = 10;
+  int auth_window_s = 60;
+  int auth_lockout_s = 60;
+  bool tls() const { return !tls_cert.empty(); }
   std::string Check() const;
 };
 

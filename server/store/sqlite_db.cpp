@@ -1,6 +1,9 @@
 #include "server/store/sqlite_db.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -39,6 +42,43 @@ std::vector<Migration> EmbeddedMigrations() {
   for (std::size_t i = 1; i < out.size(); ++i)
     if (out[i].version <= out[i - 1].version) throw std::logic_error("duplicate migration number: " + out[i].name);
   return out;
+}
+
+// SQLite reads a file shorter than its header's page count as far as it goes and fails only when a
+// query reaches a missing page, long after the service said it was up. Refuse such a file at open.
+// Header (sqlite.org/fileformat.html): magic at 0, page size at 16 (BE16, 1 = 65536), file change counter
+// at 24, database size in pages at 28 (valid when "version-valid-for" at 92 equals the counter).
+void CheckFileHeader(const std::string& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size == 0) return;  // absent or new: SQLite creates it
+  if (size < 100)
+    throw StoreError("sqlite: '" + path + "' is not a SQLite database (" + std::to_string(size) +
+                         " bytes, shorter than a database header); restore it from a backup",
+                     SQLITE_NOTADB);
+  unsigned char h[100];
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  const bool read = f && std::fread(h, 1, sizeof h, f) == sizeof h;
+  if (f) std::fclose(f);
+  if (!read) return;  // unreadable: SQLite's own open reports why
+  if (std::memcmp(h, "SQLite format 3", 16) != 0)
+    throw StoreError("sqlite: '" + path + "' is not a SQLite database (wrong header)", SQLITE_NOTADB);
+  auto be32 = [&h](int at) {
+    return (std::uint32_t{h[at]} << 24) | (std::uint32_t{h[at + 1]} << 16) | (std::uint32_t{h[at + 2]} << 8) | h[at + 3];
+  };
+  const std::uint32_t page_size = h[16] == 0 && h[17] == 1 ? 65536u : (std::uint32_t{h[16]} << 8) | h[17];
+  const std::uint32_t pages = be32(28);
+  if (be32(92) != be32(24) || pages == 0) return;  // size field not maintained (very old writers)
+  // A crash during a checkpoint may leave the header ahead of the file's length, with the WAL that
+  // completes it beside: SQLite's recovery owns that case.
+  const auto wal = std::filesystem::file_size(path + "-wal", ec);
+  if (!ec && wal > 0) return;
+  const std::uintmax_t expected = std::uintmax_t{pages} * page_size;
+  if (size < expected)
+    throw StoreError("sqlite: database '" + path + "' is truncated: " + std::to_string(size) + " bytes, its header says " +
+                         std::to_string(pages) + " pages of " + std::to_string(page_size) + " (" +
+                         std::to_string(expected) + " bytes); refusing to open it, restore it from a backup",
+                     SQLITE_CORRUPT);
 }
 
 }  // namespace
@@ -84,6 +124,7 @@ std::optional<std::int64_t> Statement::optional_integer(int col) const {
 }
 
 Db::Db(const std::string& path, bool read_only) {
+  if (path != ":memory:") CheckFileHeader(path);
   const int flags = (read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE) |
                     SQLITE_OPEN_NOMUTEX;
   const int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);

@@ -63,6 +63,9 @@ void Writer::loop() {
           db_->exec("RELEASE op");
         } catch (...) {
           errors[i] = std::current_exception();
+          // A full disk or an I/O error can make SQLite roll the whole transaction back by itself: then
+          // nothing of the group stands, and every op must hear this op's error, not "no such savepoint".
+          if (sqlite3_get_autocommit(db_->handle())) throw;
           db_->exec("ROLLBACK TO op");
           db_->exec("RELEASE op");
         }

@@ -4,6 +4,7 @@
 // the server's own route table, so a route whose roles drift from the contract fails here.
 #include <catch2/catch.hpp>
 
+#include <iostream>
 #include <set>
 
 #include "tests/server/openapi_check.h"
@@ -120,10 +121,12 @@ TEST_CASE("role matrix: every route times every role gives the spec's 2xx, 401 o
   World world(t);
   const std::vector<std::string> roles = {"", "admin", "coordinator", "instructor", "trainee", "device"};
   int checked = 0;
+  std::set<std::string> visited;
   for (const auto& [tmpl, ops] : OpenApiSpec()["paths"].items()) {
     for (const auto& [m, op] : ops.items()) {
       std::string method = m;
       for (auto& ch : method) ch = static_cast<char>(std::toupper(ch));
+      visited.insert(method + " " + tmpl);
       std::set<std::string> allowed;
       for (const auto& r : op["x-roles"]) allowed.insert(r.get<std::string>());
       int success = 0;
@@ -141,8 +144,15 @@ TEST_CASE("role matrix: every route times every role gives the spec's 2xx, 401 o
       }
     }
   }
-  // 37 operations x (5 roles + no token).
-  CHECK(checked == 37 * 6);
+  // The router's whole table went through the matrix: a route added without a spec entry cannot escape.
+  const auto& table = t.service().router().routes();
+  for (const auto& r : table) {
+    INFO("route not in the role matrix: " << r.method << " " << r.path);
+    CHECK(visited.count(r.method + " " + r.path) == 1);
+  }
+  CHECK(checked == static_cast<int>(table.size()) * 6);
+  CHECK(table.size() >= 37);
+  std::cout << "role matrix: " << table.size() << " routes x 6 callers = " << checked << " checks\n";
 }
 
 TEST_CASE("a trainee token reads only its own trainee's data", "[server][auth]") {

@@ -13,24 +13,12 @@
 #include <random>
 #include <thread>
 
+// service_fixture.h first: Eigen must come before httplib.h (its <resolv.h> defines _res).
 #include "tests/server/service_fixture.h"
+#include "tests/server/reliability/serve_process.h"
 #include "tests/support.h"
 
-extern char** environ;
-
 namespace {
-
-int FreePort() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
-  socklen_t len = sizeof addr;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  ::close(fd);
-  return ntohs(addr.sin_port);
-}
 
 // GCC 12 warns falsely (-Wrestrict) on PortName(d); build the name without operator+.
 std::string PortName(int d) {
@@ -48,7 +36,7 @@ TEST_CASE("SIGTERM during ingest: exit 0 and every acknowledged batch stored exa
   const auto dir = std::filesystem::temp_directory_path() / ("st-sigterm-" + std::to_string(rd()));
   std::filesystem::create_directories(dir);
   const std::string db = (dir / "t.db").string();
-  const int port = FreePort();
+  const int port = st::testing::FreeLoopbackPort();
   const std::string listen = "127.0.0.1:" + std::to_string(port);
   std::vector<std::string> args = {exe.string(), "serve", "--db", db, "--listen", listen};
   std::vector<char*> argv;
