@@ -12,6 +12,7 @@ endif()
 
 option(ST_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(ST_BUILD_TESTS "Build the Catch2 tests" ON)
+option(ST_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; scripts/fuzz)" OFF)
 
 # Warnings as errors on project code only; third-party headers come in as SYSTEM includes.
 set(ST_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-error=deprecated-declarations)
@@ -67,4 +68,8 @@ target_compile_options(smart-trocar PRIVATE ${ST_WARNINGS})
 if(ST_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(ST_FUZZ)
+  add_subdirectory(fuzz)
 endif()

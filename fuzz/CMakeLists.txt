@@ -1,0 +1,44 @@
+# libFuzzer targets for every parser of outside input (issue 12). Built only with -DST_FUZZ=ON, in a build
+# folder of its own configured with clang (scripts/fuzz). Each target links only the sources of the parser
+# it drives, not the whole server, so that the sanitized build stays a few minutes long.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "ST_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+endif()
+
+set(ST_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+set(ST_FUZZ_LINK -fsanitize=fuzzer,address,undefined)
+set(root ${CMAKE_SOURCE_DIR})
+
+# st_fuzz_parsers: the parsers and what they need, with the sanitizers (but no fuzzer main).
+add_library(st_fuzz_parsers STATIC
+  ${root}/server/api/errors.cpp
+  ${root}/server/api/json_fields.cpp
+  ${root}/server/auth/tokens.cpp
+  ${root}/server/config/config.cpp
+  ${root}/server/ingest/batch_parser.cpp
+  ${root}/server/io/csv.cpp
+  ${root}/server/io/tool_csv.cpp
+  ${root}/server/io/jigsaws.cpp
+  ${root}/server/io/phase_table.cpp
+  ${root}/server/io/anvil.cpp
+  ${root}/vision/camera/camera_model.cpp
+  ${root}/vision/poster/palette.cpp
+  ${root}/vision/poster/poster_map.cpp
+  ${root}/vision/rig/rig.cpp
+  ${root}/vision/rig/instrument_catalog.cpp
+  ${root}/analytics/timeline/phase_annotation.cpp
+  ${root}/analytics/trajectory/track.cpp)
+target_include_directories(st_fuzz_parsers PUBLIC ${root})
+target_include_directories(st_fuzz_parsers SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_compile_options(st_fuzz_parsers PUBLIC ${ST_FUZZ_FLAGS})
+target_link_libraries(st_fuzz_parsers PUBLIC opencv_core Eigen3::Eigen nlohmann_json::nlohmann_json OpenSSL::Crypto
+                      SQLite::SQLite3)
+
+file(GLOB st_fuzz_targets CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
+foreach(source ${st_fuzz_targets})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE st_fuzz_parsers)
+  target_compile_options(${name} PRIVATE ${ST_WARNINGS})
+  target_link_options(${name} PRIVATE ${ST_FUZZ_LINK})
+endforeach()
