@@ -63,24 +63,31 @@ Eigen::Vector2d RayAt(const cv::Mat& rays, double x, double y) {
 // The half-level crossing of the face-to-rim fall along p + t dir, t in px from the contour point.
 std::optional<Eigen::Vector2d> RimEdge(const cv::Mat& value, const Eigen::Vector2d& p, const Eigen::Vector2d& dir,
                                        const DiscDetectorOptions& o) {
-  constexpr double kStep = 0.5, kInside = 2.5;
+  // kInside: the contour comes from the 2x subsampled mask, up to 2 px outside the face's true boundary.
+  constexpr double kStep = 0.5, kInside = 4.0;
+  constexpr size_t kRimSamples = 8;  // after the fall, where the rim's darkest value is looked for
   std::vector<float> prof;
+  prof.reserve(96);
+  size_t fall = 0, end = 0;
+  float face = 0;
   for (double t = -kInside; t <= o.max_rim_search_px; t += kStep) {
     const Eigen::Vector2d q = p + t * dir;
     if (q.x() < 0 || q.y() < 0 || q.x() > value.cols - 1 || q.y() > value.rows - 1) break;
     prof.push_back(Bilinear(value, q.x(), q.y()));
+    if (prof.size() == 2) {
+      face = std::max(prof[0], prof[1]);
+      if (face < o.min_value) return std::nullopt;
+    }
+    if (prof.size() > 2 && fall == 0 && prof.back() <= 0.5f * face) fall = prof.size() - 1;
+    if (fall > 0 && prof.size() >= fall + kRimSamples) break;
   }
-  if (prof.size() < 12) return std::nullopt;
-  const float face = std::max(prof[0], prof[1]);
-  if (face < o.min_value) return std::nullopt;
-  size_t fall = 0;
-  while (fall < prof.size() && prof[fall] > 0.5f * face) ++fall;
-  if (fall >= prof.size() || fall * kStep > 2 * kInside + 3.0) return std::nullopt;  // no fall near the contour
+  end = prof.size();
+  if (prof.size() < 12 || fall == 0 || fall * kStep > 2 * kInside + 3.0) return std::nullopt;  // no fall near the contour
   float rim = prof[fall];
-  for (size_t i = fall; i < std::min(prof.size(), fall + 8); ++i) rim = std::min(rim, prof[i]);
+  for (size_t i = fall; i < end; ++i) rim = std::min(rim, prof[i]);
   if (rim > o.rim_dark_ratio * face) return std::nullopt;
   const float level = 0.5f * (face + rim);
-  for (size_t i = 1; i <= fall + 8 && i < prof.size(); ++i) {
+  for (size_t i = 1; i < end; ++i) {
     if (prof[i - 1] >= level && prof[i] < level) {
       const double t = -kInside + kStep * ((i - 1) + (prof[i - 1] - level) / (prof[i - 1] - prof[i]));
       return p + t * dir;
@@ -89,38 +96,53 @@ std::optional<Eigen::Vector2d> RimEdge(const cv::Mat& value, const Eigen::Vector
   return std::nullopt;
 }
 
-// Distance of p to the ellipse, approximately: the radial miss in the ellipse's own frame times its
-// smaller semi-axis.
-double EllipseDistance(const cv::RotatedRect& e, const cv::Point2f& p) {
-  const double a = 0.5 * e.size.width, b = 0.5 * e.size.height;
-  if (!(a > 1e-9) || !(b > 1e-9)) return 1e30;
-  const double th = e.angle * M_PI / 180.0, dx = p.x - e.center.x, dy = p.y - e.center.y;
-  const double x = std::cos(th) * dx + std::sin(th) * dy, y = -std::sin(th) * dx + std::cos(th) * dy;
-  return std::abs(std::hypot(x / a, y / b) - 1.0) * std::min(a, b);
-}
+// Distance of a point to an ellipse, approximately: the radial miss in the ellipse's own frame times its
+// smaller semi-axis. The ellipse's trigonometry is computed once, as RANSAC measures every point against it.
+class EllipseDistance {
+ public:
+  explicit EllipseDistance(const cv::RotatedRect& e)
+      : cx_(e.center.x), cy_(e.center.y), a_(0.5 * e.size.width), b_(0.5 * e.size.height),
+        c_(std::cos(e.angle * M_PI / 180.0)), s_(std::sin(e.angle * M_PI / 180.0)) {}
+  double operator()(const cv::Point2f& p) const {
+    if (!(a_ > 1e-9) || !(b_ > 1e-9)) return 1e30;
+    const double dx = p.x - cx_, dy = p.y - cy_;
+    const double x = c_ * dx + s_ * dy, y = -s_ * dx + c_ * dy;
+    return std::abs(std::hypot(x / a_, y / b_) - 1.0) * std::min(a_, b_);
+  }
+
+ private:
+  double cx_, cy_, a_, b_, c_, s_;
+};
 
 // The ellipse through most points (the rim's) when some are the shaft's or a hand's edges: RANSAC over
 // five-point fits with a fixed seed, refitted on the inliers within tol.
 cv::RotatedRect RansacEllipse(const std::vector<cv::Point2f>& pts, double tol) {
   std::mt19937 rng(12345);
   std::uniform_int_distribution<size_t> pick(0, pts.size() - 1);
+  // Hypotheses are scored on an even subsample of at most 100 points: an inlier share is known to a few
+  // percent from that many, and the final fit uses every inlier.
+  std::vector<cv::Point2f> scored;
+  const size_t stride = (pts.size() + 99) / 100;
+  for (size_t i = 0; i < pts.size(); i += stride) scored.push_back(pts[i]);
   cv::RotatedRect best = cv::fitEllipse(pts);
   auto count = [&](const cv::RotatedRect& e) {
+    const EllipseDistance distance(e);
     int n = 0;
-    for (const auto& p : pts) n += EllipseDistance(e, p) < tol;
+    for (const auto& p : scored) n += distance(p) < tol;
     return n;
   };
   int best_n = count(best);
   std::vector<cv::Point2f> sample(5);
-  for (int it = 0; it < 80 && best_n < 0.9 * static_cast<double>(pts.size()); ++it) {
+  for (int it = 0; it < 80 && best_n < 0.9 * static_cast<double>(scored.size()); ++it) {
     for (auto& q : sample) q = pts[pick(rng)];
     const cv::RotatedRect e = cv::fitEllipse(sample);
     if (!(e.size.width > 0) || !(e.size.height > 0) || std::max(e.size.width, e.size.height) > 20 * std::min(e.size.width, e.size.height)) continue;
     if (const int n = count(e); n > best_n) best_n = n, best = e;
   }
   std::vector<cv::Point2f> inliers;
+  const EllipseDistance distance(best);
   for (const auto& p : pts)
-    if (EllipseDistance(best, p) < tol) inliers.push_back(p);
+    if (distance(p) < tol) inliers.push_back(p);
   return inliers.size() >= 6 ? cv::fitEllipse(inliers) : best;
 }
 
@@ -145,6 +167,9 @@ std::string DiscDetectorOptions::Check() const {
   if (!(min_rim_coverage > 0 && min_rim_coverage <= 1)) return "min_rim_coverage must be in (0, 1]";
   if (!(max_rms_px > 0)) return "max_rms_px must be positive";
   if (!(rim_width_mm >= 0)) return "rim_width_mm must not be negative";
+  if (!(min_depth_mm > 0 && max_depth_mm > min_depth_mm)) return "need 0 < min_depth_mm < max_depth_mm";
+  if (!(confident_stop > 0 && confident_stop <= 1)) return "confident_stop must be in (0, 1]";
+  if (!(min_insertion_mm <= 0)) return "min_insertion_mm must not be positive (insertion 0 is the tip at the pivot)";
   return pose.Check();
 }
 
@@ -160,6 +185,24 @@ DiscDetector::DiscDetector(PinholeCamera camera, Eigen::Isometry3d trocar_from_c
       const Eigen::Vector2d n = camera_.undistort_to_normalized(Eigen::Vector2d(u, v));
       rays_.at<cv::Vec2f>(v, u) = cv::Vec2f(static_cast<float>(n.x()), static_cast<float>(n.y()));
     }
+  // Step 2's gate: along each subsampled pixel's ray, the smallest angle from the trocar axis of a point
+  // within the depth range (32 depths, geometrically spaced, are finer than the disc's own angular size).
+  cv::Mat feasible((camera_.height + 1) / 2, (camera_.width + 1) / 2, CV_8U, cv::Scalar(0));
+  max_cone_rad_ = std::atan(std::sqrt(2.0) * std::tan(options_.pose.max_tilt_rad));
+  const double cos_max_tilt = std::cos(max_cone_rad_);
+  for (int v = 0; v < feasible.rows; ++v)
+    for (int u = 0; u < feasible.cols; ++u) {
+      const cv::Vec2f r = rays_.at<cv::Vec2f>(std::min(2 * v, camera_.height - 1), std::min(2 * u, camera_.width - 1));
+      for (int i = 0; i < 32; ++i) {
+        const double z = options_.min_depth_mm * std::pow(options_.max_depth_mm / options_.min_depth_mm, i / 31.0);
+        const Eigen::Vector3d in_trocar = trocar_from_camera_ * Eigen::Vector3d(r[0] * z, r[1] * z, z);
+        if (in_trocar.z() > 0 && in_trocar.z() >= cos_max_tilt * in_trocar.norm()) {
+          feasible.at<std::uint8_t>(v, u) = 1;
+          break;
+        }
+      }
+    }
+  cv::integral(feasible, centre_feasible_sum_, CV_32S);
 }
 
 DiscObservation DiscDetector::Detect(const cv::Mat& bgr) const {
@@ -183,12 +226,23 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr) const {
   }
   // Two complementary halves mix to grey along the split line, cutting the disc in two; a closing of
   // 1 px bridges it (the black rim, wider than that at 200 mm, still separates the disc from its surroundings).
-  cv::Mat closed, labels, stats, centroids;
+  cv::Mat closed;
   cv::morphologyEx(mask, closed, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
-  const int n = cv::connectedComponentsWithStats(closed, labels, stats, centroids, 8, CV_32S);
+  // Components on the 2x subsampled mask (a quarter of the work; the closing made discs solid, so
+  // sampling every other pixel keeps them whole), largest first, gated by where a disc centre can be.
+  cv::Mat coarse, coarse_labels, stats, centroids;
+  cv::resize(closed, coarse, centre_feasible_sum_.size() - cv::Size(1, 1), 0, 0, cv::INTER_NEAREST);
+  const int n = cv::connectedComponentsWithStats(coarse, coarse_labels, stats, centroids, 8, CV_32S);
   std::vector<int> order;
-  for (int k = 1; k < n; ++k)
-    if (stats.at<int>(k, cv::CC_STAT_AREA) >= o.min_area_px) order.push_back(k);
+  for (int k = 1; k < n; ++k) {
+    if (4 * stats.at<int>(k, cv::CC_STAT_AREA) < o.min_area_px) continue;
+    const int w = stats.at<int>(k, cv::CC_STAT_WIDTH), h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
+    const int x0 = std::max(0, stats.at<int>(k, cv::CC_STAT_LEFT) - w / 2), y0 = std::max(0, stats.at<int>(k, cv::CC_STAT_TOP) - h / 2);
+    const int x1 = std::min(coarse.cols, stats.at<int>(k, cv::CC_STAT_LEFT) + w + w / 2);
+    const int y1 = std::min(coarse.rows, stats.at<int>(k, cv::CC_STAT_TOP) + h + h / 2);
+    const auto& sum = centre_feasible_sum_;
+    if (sum.at<int>(y1, x1) - sum.at<int>(y0, x1) - sum.at<int>(y1, x0) + sum.at<int>(y0, x0) > 0) order.push_back(k);
+  }
   std::sort(order.begin(), order.end(), [&](int a, int b) { return stats.at<int>(a, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA); });
   if (order.size() > static_cast<size_t>(o.max_candidates)) order.resize(static_cast<size_t>(o.max_candidates));
 
@@ -202,17 +256,19 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr) const {
   DiscObservation best;
   for (const int k : order) {
     const cv::Rect box(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP), stats.at<int>(k, cv::CC_STAT_WIDTH),
-                       stats.at<int>(k, cv::CC_STAT_HEIGHT));
+                       stats.at<int>(k, cv::CC_STAT_HEIGHT));  // on the coarse grid: full-resolution pixel (2u, 2v)
     // 2. Colour votes.
     Votes votes;
     for (int v = box.y; v < box.y + box.height; ++v) {
-      const int* lab = labels.ptr<int>(v);
-      const cv::Vec3b* in = bgr.ptr<cv::Vec3b>(v);
+      const int* lab = coarse_labels.ptr<int>(v);
+      const cv::Vec3b* in = bgr.ptr<cv::Vec3b>(2 * v);
+      const std::uint8_t* marker = mask.ptr<std::uint8_t>(2 * v);
       for (int u = box.x; u < box.x + box.width; ++u) {
         if (lab[u] != k) continue;
         ++votes.area;
-        if (!mask.at<std::uint8_t>(v, u)) continue;
-        const auto c = WhiteBalancedChromaticity(cv::Vec3d(in[u][0], in[u][1], in[u][2]), white);
+        if (!marker[2 * u]) continue;
+        const cv::Vec3b& px = in[2 * u];
+        const auto c = WhiteBalancedChromaticity(cv::Vec3d(px[0], px[1], px[2]), white);
         int best_i = -1;
         double best_d2 = o.max_palette_distance * o.max_palette_distance;
         for (int i = 0; i < kPaletteSize; ++i) {
@@ -222,7 +278,7 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr) const {
         }
         if (best_i < 0) continue;
         ++votes.count[static_cast<size_t>(best_i)];
-        if (((u ^ v) & 1) == 0) votes.pixels[static_cast<size_t>(best_i)].emplace_back(u, v);
+        votes.pixels[static_cast<size_t>(best_i)].emplace_back(2 * u, 2 * v);
       }
     }
     std::array<int, kPaletteSize> idx{0, 1, 2, 3, 4, 5};
@@ -237,11 +293,18 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr) const {
     const double edge_radius = instrument->marker_radius_mm - o.rim_width_mm;
 
     // 3. Rim edge points along rays from the component's centre.
-    cv::Mat roi = (labels(box) == k);
+    cv::Mat component = (coarse_labels(box) == k);
     std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(roi, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, box.tl());
+    cv::findContours(component, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, box.tl());
     if (contours.empty()) continue;
-    const auto& contour = *std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); });
+    const auto& coarse_contour = *std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); });
+    // Up to 400 contour points at full resolution, two per coarse step, as the rim's rays start there.
+    std::vector<cv::Point2d> contour;
+    for (size_t i = 0; i < coarse_contour.size(); ++i) {
+      const cv::Point2d a = 2.0 * cv::Point2d(coarse_contour[i]), b = 2.0 * cv::Point2d(coarse_contour[(i + 1) % coarse_contour.size()]);
+      contour.push_back(a);
+      contour.push_back(0.5 * (a + b));
+    }
     const size_t step = std::max<size_t>(1, contour.size() / 400);
     std::vector<Eigen::Vector2d> edges_px, rays;
     // Edges along rays from a centre: first the component's centroid, then (second pass) the fitted
@@ -261,7 +324,7 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr) const {
       }
     };
     std::optional<DiscPoseFit> fit;
-    Eigen::Vector2d centre(centroids.at<double>(k, 0), centroids.at<double>(k, 1));
+    Eigen::Vector2d centre(2 * centroids.at<double>(k, 0), 2 * centroids.at<double>(k, 1));
     for (int pass = 0; pass < 2; ++pass) {
       extract(centre);
       if (rays.size() < 12) break;
@@ -272,13 +335,22 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr) const {
       const double semi_major = 0.5e-3 * std::max(ellipse.size.width, ellipse.size.height);
       if (!(semi_major > 1e-4)) break;
       const Eigen::Vector3d init = Eigen::Vector3d(1e-3 * ellipse.center.x, 1e-3 * ellipse.center.y, 1.0) * (edge_radius / semi_major);
+      // A candidate whose ellipse puts the disc centre far outside the reachable cone (twice its angle,
+      // as the ellipse centre and size only approximate the disc's) or depth range is not fitted at all.
+      const Eigen::Vector3d init_in_trocar = trocar_from_camera_ * init;
+      if (init.z() < 0.5 * o.min_depth_mm || init.z() > 2 * o.max_depth_mm ||
+          !(init_in_trocar.z() > 0) || std::acos(std::clamp(init_in_trocar.normalized().z(), -1.0, 1.0)) > 2 * max_cone_rad_)
+        break;
       const auto pass_fit = FitDiscPose(rays, edge_radius, camera_from_trocar, init, camera_.fx, o.pose);
       if (!pass_fit) break;
       fit = pass_fit;
       const Eigen::Vector3d u_t = Eigen::Vector3d(std::tan(fit->tilt_x_rad), std::tan(fit->tilt_y_rad), 1.0).normalized();
       const Eigen::Vector3d c = camera_from_trocar * (fit->s_mm * u_t);
       if (c.z() < 1) break;
-      centre = camera_.project(c);
+      const Eigen::Vector2d fitted_centre = camera_.project(c);
+      // Rays from a centre within a pixel of the fitted one meet the rim at the same edge points.
+      if ((fitted_centre - centre).norm() < 1.0) break;
+      centre = fitted_centre;
     }
     if (!fit || fit->rms_px > o.max_rms_px) continue;
 
@@ -294,6 +366,7 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr) const {
     obs.tilt_deg = std::acos(std::clamp(u.z(), -1.0, 1.0)) * 180.0 / M_PI;
     obs.disc_centre_in_trocar = fit->s_mm * u;
     obs.insertion_mm = instrument->marker_to_tip_mm - fit->s_mm;
+    if (obs.insertion_mm < o.min_insertion_mm) continue;
     obs.tip_in_trocar = -obs.insertion_mm * u;
     const Eigen::Vector3d c_cam = camera_from_trocar * obs.disc_centre_in_trocar;
     const Eigen::Vector3d u_cam = camera_from_trocar.linear() * u;
@@ -342,14 +415,22 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr) const {
       if (angles.size() >= 20) {
         double best_roll = 0;
         int best_e = 1 << 30;
-        for (int j = 0; j < 360; ++j) {
-          const double roll = -M_PI + j * (2 * M_PI / 360);
+        // 4-degree steps, then 0.5-degree steps over +-6 degrees, then 0.05-degree steps over +-1 degree:
+        // the error count is a step function of roll, and each stage spans one and a half of the
+        // previous stage's steps either side of its best.
+        for (int j = 0; j < 90; ++j) {
+          const double roll = -M_PI + j * (2 * M_PI / 90);
+          if (const int e = errors(roll); e < best_e) best_e = e, best_roll = roll;
+        }
+        const double coarse_best = best_roll;
+        for (int j = -12; j <= 12; ++j) {
+          const double roll = coarse_best + j * (M_PI / 360);
           if (const int e = errors(roll); e < best_e) best_e = e, best_roll = roll;
         }
         // The middle of the run of fine steps around it with the fewest errors.
         double lo = best_roll, hi = best_roll;
         int fine_best = best_e;
-        for (int j = -40; j <= 40; ++j) {
+        for (int j = -20; j <= 20; ++j) {
           const double roll = best_roll + j * (M_PI / 180 / 20);
           const int e = errors(roll);
           if (e < fine_best) fine_best = e, lo = hi = roll;
@@ -362,6 +443,7 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr) const {
     obs.confidence = std::clamp(obs.rim_coverage / 0.7, 0.0, 1.0) * std::clamp(purity, 0.0, 1.0) *
                      std::exp(-obs.rms_px / std::max(o.max_rms_px, 1e-6));
     if (obs.confidence > best.confidence) best = obs;
+    if (best.confidence >= o.confident_stop) break;  // the smaller candidates left cannot beat a clear disc
   }
   return best;
 }

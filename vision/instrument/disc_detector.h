@@ -5,7 +5,11 @@
 //  1. Illuminant: the median BGR of the brightest quarter of a pixel grid, which on a ceiling camera is
 //     the white paper of the poster and ceiling; dividing by it (von Kries) cancels gain and colour
 //     temperature, so marker pixels are those with a balanced chroma (max - min) / max above min_chroma.
-//  2. Candidates: connected components of marker pixels, largest first. Each pixel votes for its nearest
+//  2. Candidates: connected components of marker pixels (found on a 2x subsampled mask, then traced at
+//     full resolution inside their box), largest first, kept only when their box (widened by half) holds
+//     a pixel whose ray can carry a disc centre: a point at depth min_depth_mm..max_depth_mm whose direction
+//     from the pivot lies within the pose's tilt bound of the trocar axis. Poster crosses and ceiling
+//     colour elsewhere in the view are so never fitted. Each pixel votes for its nearest
 //     palette chromaticity; the code is the top colour, plus the second when it holds a real share (a
 //     split disc), so glare (unsaturated, not voting) and the shaft (dark) do not change the code.
 //  3. Rim: along the ray from the component's centre through each outer contour point, the value profile
@@ -14,6 +18,7 @@
 //  4. Pose: FitDiscPose (disc_pose.h) with the axis through the pivot; insertion = L - s, tip = -insertion u.
 //  5. Roll: the colour pixels back-projected on the fitted disc plane; the mean of half 0 minus the mean of
 //     half 1 points into half 0 (instrument_geometry.h's roll convention).
+// A fit whose insertion puts the tip above the cannula is rejected.
 // Confidence: the angular share of the rim carrying inlier edges times the colour purity. No candidate
 // passing every test is the state "no instrument in the port", not an error.
 //
@@ -45,6 +50,11 @@ struct DiscDetectorOptions {
   double min_rim_coverage = 0.45;   // share of 36 angular bins with inlier edges
   double max_rms_px = 0.9;          // of the rim fit
   double rim_width_mm = 1.5;        // DESIGN.md "Markers"
+  double min_depth_mm = 20.0;       // camera-frame depth range of a disc centre: the lens's near limit
+  double max_depth_mm = 400.0;      // and twice the farthest disc the product reads (200 mm)
+  double confident_stop = 0.6;      // a candidate read with this confidence ends the search (largest first)
+  double min_insertion_mm = -120.0; // a tip above the pivot is still inside the cannula (about 100 mm long);
+                                    // a fit further out is not an instrument in this port
   DiscPoseOptions pose;
   std::string Check() const;
 };
@@ -82,6 +92,10 @@ class DiscDetector {
   InstrumentCatalog catalog_;
   DiscDetectorOptions options_;
   cv::Mat rays_;  // CV_32FC2: the undistorted normalised coordinates of every pixel
+  // CV_32S integral image, at the candidate mask's 2x subsampled size, of the pixels whose ray can carry
+  // a disc centre (see step 2 above).
+  cv::Mat centre_feasible_sum_;
+  double max_cone_rad_ = 0;  // the largest angle between the trocar axis and an axis within the tilt bounds
 };
 
 // The tip in the room: room_from_camera (the trocar pose) after camera_from_trocar (the rig).

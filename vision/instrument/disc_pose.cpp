@@ -35,14 +35,40 @@ struct RimResidual {
   double scale_;
 };
 
+// Every used ray's residual in one cost function: one residual block per ray made Ceres spend more time
+// building the problem than solving its three unknowns. The robust loss then goes inside: the residual
+// sign(r) sqrt(rho(r^2)) with Cauchy's rho(s) = b^2 log(1 + s / b^2) has the same cost, hence the same
+// minimum, as Ceres's per-block CauchyLoss.
+struct RimResiduals {
+  std::vector<RimResidual> rays;
+  double loss_scale = 0;  // 0: plain least squares
+  template <typename T>
+  bool operator()(const T* p, T* residual) const {
+    using std::log;
+    using std::sqrt;
+    for (size_t i = 0; i < rays.size(); ++i) {
+      T r;
+      rays[i](p, &r);
+      if (loss_scale > 0) {
+        const T b2 = T(loss_scale * loss_scale);
+        const T robust = sqrt(b2 * log(T(1) + r * r / b2) + T(1e-18));
+        r = r < T(0) ? -robust : robust;
+      }
+      residual[i] = r;
+    }
+    return true;
+  }
+};
+
 void Solve(const std::vector<Eigen::Vector2d>& rays, const std::vector<bool>& use, double r, const Eigen::Isometry3d& cft,
            double scale, const DiscPoseOptions& o, double* p, bool robust) {
+  auto* functor = new RimResiduals;
+  functor->loss_scale = robust ? o.loss_scale_px : 0.0;
+  for (size_t i = 0; i < rays.size(); ++i)
+    if (use[i]) functor->rays.emplace_back(rays[i], r, cft.linear(), cft.translation(), scale);
+  const int n = static_cast<int>(functor->rays.size());
   ceres::Problem problem;
-  for (size_t i = 0; i < rays.size(); ++i) {
-    if (!use[i]) continue;
-    auto* cost = new ceres::AutoDiffCostFunction<RimResidual, 1, 3>(new RimResidual(rays[i], r, cft.linear(), cft.translation(), scale));
-    problem.AddResidualBlock(cost, robust ? new ceres::CauchyLoss(o.loss_scale_px) : nullptr, p);
-  }
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RimResiduals, ceres::DYNAMIC, 3>(functor, n), nullptr, p);
   problem.SetParameterLowerBound(p, 0, -o.max_tilt_rad);
   problem.SetParameterUpperBound(p, 0, o.max_tilt_rad);
   problem.SetParameterLowerBound(p, 1, -o.max_tilt_rad);
@@ -77,7 +103,13 @@ std::optional<DiscPoseFit> FitDiscPose(const std::vector<Eigen::Vector2d>& rim_r
   double p[3] = {std::clamp(std::atan2(c_t.x(), c_t.z()), -options.max_tilt_rad, options.max_tilt_rad),
                  std::clamp(std::atan2(c_t.y(), c_t.z()), -options.max_tilt_rad, options.max_tilt_rad), c_t.norm()};
   const double scale = focal_px / init_centre_in_camera.z();
-  std::vector<bool> use(rim_rays.size(), true);
+  // The robust solve, which finds the inliers and takes most iterations, runs on an even subsample of
+  // at most kRobustRays rays; the final least-squares solve on every inlier starts at its answer and
+  // converges in a few steps, so the accuracy is that of all the rays.
+  constexpr size_t kRobustRays = 120;
+  const size_t stride = (rim_rays.size() + kRobustRays - 1) / kRobustRays;
+  std::vector<bool> use(rim_rays.size(), false);
+  for (size_t i = 0; i < rim_rays.size(); i += stride) use[i] = true;
   Solve(rim_rays, use, edge_radius_mm, camera_from_trocar, scale, options, p, true);
   DiscPoseFit fit;
   const Eigen::Matrix3d rot = camera_from_trocar.linear();

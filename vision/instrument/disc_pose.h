@@ -5,7 +5,8 @@
 // normalised ray n = (x, y, 1) meets the disc plane {X : (X - c).u = 0} at X = n (c.u)/(n.u) (camera frame,
 // c and u mapped by camera_from_trocar); its residual is (|X - c| - r) f / c_z with r the radius of the
 // edge (the inner edge of the black rim): the radial miss in mm, scaled to pixels at the disc's depth.
-// Minimised with a Cauchy loss (the shaft's and a hand's edges are outliers), then again on the inliers.
+// Minimised with a Cauchy loss (the shaft's and a hand's edges are outliers) on a subsample of the rays,
+// then by least squares on every inlier.
 // The pivot constraint removes the two-fold ambiguity of a circle's pose from one ellipse (the two conic
 // solutions differ in the normal; only one normal points through the pivot), so the solver starts from a
 // single guess: the ellipse centre's ray at the depth its size gives.
