@@ -6,6 +6,7 @@
 // and simulated clients): flat means the service does not grow while its database does.
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -13,7 +14,6 @@
 #include <random>
 #include <thread>
 
-#include "analytics/stats/summary.h"
 #include "server/api/service.h"
 #include "server/auth/tokens.h"
 #include "server/cli/args.h"
@@ -30,25 +30,39 @@ double RssMb() {
   return static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
-// Latencies of one kind of request, from many threads.
+// Latencies of one kind of request, from many threads, in a log-scale histogram (buckets 1% wide from
+// 1 us): the soak measures memory, so its own bookkeeping must not grow with the number of requests.
+// Percentiles are the upper edge of their bucket, within 1% of the exact value.
 class Latencies {
  public:
   void add(double ms) {
+    const double x = std::max(ms, kMinMs);
+    const auto b = std::min<std::size_t>(kBuckets - 1, static_cast<std::size_t>(std::log(x / kMinMs) / std::log(kRatio)));
     std::lock_guard lock(mutex_);
-    ms_.push_back(ms);
+    ++counts_[b];
+    ++n_;
+    max_ms_ = std::max(max_ms_, ms);
   }
   nlohmann::json summary() const {
     std::lock_guard lock(mutex_);
-    if (ms_.empty()) return {{"n", 0}};
-    return {{"n", ms_.size()},
-            {"p50_ms", st::analytics::Percentile(ms_, 50)},
-            {"p99_ms", st::analytics::Percentile(ms_, 99)},
-            {"max_ms", *std::max_element(ms_.begin(), ms_.end())}};
+    if (n_ == 0) return {{"n", 0}};
+    return {{"n", n_}, {"p50_ms", percentile(0.50)}, {"p99_ms", percentile(0.99)}, {"max_ms", max_ms_}};
   }
 
  private:
+  static constexpr double kMinMs = 0.001, kRatio = 1.01;
+  static constexpr std::size_t kBuckets = 2400;  // 1 us * 1.01^2400 > 10^4 s
+  double percentile(double q) const {
+    const auto rank = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(n_)));
+    std::uint64_t seen = 0;
+    for (std::size_t b = 0; b < kBuckets; ++b)
+      if ((seen += counts_[b]) >= rank) return std::min(max_ms_, kMinMs * std::pow(kRatio, static_cast<double>(b + 1)));
+    return max_ms_;
+  }
   mutable std::mutex mutex_;
-  std::vector<double> ms_;
+  std::vector<std::uint64_t> counts_ = std::vector<std::uint64_t>(kBuckets, 0);
+  std::uint64_t n_ = 0;
+  double max_ms_ = 0;
 };
 
 // One ingest body: n samples of a port at 30 Hz from t0_s, the tip on a slow circle.
