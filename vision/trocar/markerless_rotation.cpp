@@ -76,6 +76,8 @@ std::string MarkerlessOptions::Check() const {
   if (min_inliers < 4) return "min_inliers must be at least 4";
   if (!(ceiling_distance_mm > 0)) return "ceiling_distance_mm must be positive";
   if (!(plane_prior > 0)) return "plane_prior must be positive";
+  if (!(max_anchor_correction_px > 0)) return "max_anchor_correction_px must be positive";
+  if (!(max_anchor_error > 0)) return "max_anchor_error must be positive";
   return "";
 }
 
@@ -88,6 +90,13 @@ MarkerlessRotationTracker::MarkerlessRotationTracker(PinholeCamera camera, const
   const cv::Rect image(0, 0, camera_.width, camera_.height);
   roi_ = options_.roi.area() > 0 ? options_.roi : image;
   if ((roi_ & image) != roi_) throw std::invalid_argument("markerless options: the roi lies outside the image");
+  reference_rays_.create(camera_.height, camera_.width, CV_32FC2);
+  for (int v = 0; v < camera_.height; ++v)
+    for (int u = 0; u < camera_.width; ++u) {
+      const Eigen::Vector2d n = camera_.undistort_to_normalized(Eigen::Vector2d(u, v));
+      reference_rays_.at<cv::Vec2f>(v, u) = cv::Vec2f(static_cast<float>(n.x()), static_cast<float>(n.y()));
+    }
+  Reset();
 }
 
 void MarkerlessRotationTracker::Reset() {
@@ -98,6 +107,9 @@ void MarkerlessRotationTracker::Reset() {
   current_from_reference_w_.setZero();
   plane_m_ = Eigen::Vector3d(0, 0, 1.0 / options_.ceiling_distance_mm);
   previous_grey_.release();
+  reference_grey_.release();
+  anchors_px_.clear();
+  anchors_norm_.clear();
 }
 
 void MarkerlessRotationTracker::DetectNewFeatures(const cv::Mat& grey) {
@@ -121,6 +133,83 @@ void MarkerlessRotationTracker::DetectNewFeatures(const cv::Mat& grey) {
   }
 }
 
+bool MarkerlessRotationTracker::FitPivotHomography(const std::vector<Eigen::Vector2d>& reference_norm,
+                                                   const std::vector<Eigen::Vector2d>& current_norm) {
+  double w[3] = {current_from_reference_w_.x(), current_from_reference_w_.y(), current_from_reference_w_.z()};
+  double m[3] = {plane_m_.x(), plane_m_.y(), plane_m_.z()};
+  ceres::Problem problem;
+  for (size_t i = 0; i < reference_norm.size(); ++i)
+    problem.AddResidualBlock(PivotHomographyResidual::Create(reference_norm[i], current_norm[i], pivot_in_camera_mm_, camera_.fx),
+                             new ceres::CauchyLoss(1.0), w, m);
+  problem.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<PlanePrior, 3, 3>(new PlanePrior(plane_m_, options_.plane_prior * plane_m_.norm())), nullptr, m);
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = 20;
+  solver.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  const Eigen::Vector3d w_new(w[0], w[1], w[2]), m_new(m[0], m[1], m[2]);
+  if (!summary.IsSolutionUsable() || !w_new.allFinite() || !m_new.allFinite()) return false;
+  current_from_reference_w_ = w_new;
+  plane_m_ = m_new;
+  const Eigen::Matrix3d r = RotationFromAngleAxis(w_new);
+  current_from_reference_h_ = r + (pivot_in_camera_mm_ - r * pivot_in_camera_mm_) * plane_m_.transpose();
+  return true;
+}
+
+void MarkerlessRotationTracker::AnchorToReference(const cv::Mat& grey, std::vector<Eigen::Vector2d>& reference_norm,
+                                                  std::vector<Eigen::Vector2d>& current_norm) const {
+  reference_norm.clear();
+  current_norm.clear();
+  if (anchors_px_.empty()) return;
+  // The current frame resampled into the reference view through the current H: a planar ceiling then
+  // looks as it did in the reference, whatever the rotation, and Lucas-Kanade needs only the residual.
+  const cv::Rect box = anchor_box_;
+  cv::Mat map_x(box.size(), CV_32F), map_y(box.size(), CV_32F);
+  for (int v = 0; v < box.height; ++v)
+    for (int u = 0; u < box.width; ++u) {
+      const cv::Vec2f n = reference_rays_.at<cv::Vec2f>(box.y + v, box.x + u);
+      const Eigen::Vector3d x = current_from_reference_h_ * Eigen::Vector3d(n[0], n[1], 1.0);
+      Eigen::Vector2d px(-1, -1);
+      if (x.z() > 1e-9) px = camera_.project(Eigen::Vector3d(x.x() / x.z(), x.y() / x.z(), 1.0));
+      map_x.at<float>(v, u) = static_cast<float>(px.x());
+      map_y.at<float>(v, u) = static_cast<float>(px.y());
+    }
+  cv::Mat warped;
+  cv::remap(grey, warped, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+  std::vector<cv::Point2f> start, found, back;
+  for (const auto& p : anchors_px_) start.push_back(p - cv::Point2f(static_cast<float>(box.x), static_cast<float>(box.y)));
+  found = start;
+  std::vector<std::uint8_t> status_f, status_b;
+  std::vector<float> err;
+  const cv::Size window(options_.window_px, options_.window_px);
+  const cv::TermCriteria stop(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 0.01);
+  cv::calcOpticalFlowPyrLK(reference_grey_(box), warped, start, found, status_f, err, window, 1, stop, cv::OPTFLOW_USE_INITIAL_FLOW);
+  back = start;
+  cv::calcOpticalFlowPyrLK(warped, reference_grey_(box), found, back, status_b, err, window, 1, stop, cv::OPTFLOW_USE_INITIAL_FLOW);
+  const cv::Rect inside(1, 1, box.width - 2, box.height - 2);
+  for (size_t i = 0; i < start.size(); ++i) {
+    if (!status_f[i] || !status_b[i] || cv::norm(back[i] - start[i]) > options_.max_forward_backward_px) continue;
+    if (cv::norm(found[i] - start[i]) > options_.max_anchor_correction_px) continue;
+    if (!inside.contains(cv::Point(static_cast<int>(found[i].x), static_cast<int>(found[i].y)))) continue;
+    // Where the corner is in the current image: the map at its (sub-pixel) place in the warped view.
+    const int u0 = static_cast<int>(found[i].x), v0 = static_cast<int>(found[i].y);
+    const float au = found[i].x - static_cast<float>(u0), av = found[i].y - static_cast<float>(v0);
+    auto bilinear = [&](const cv::Mat& m) {
+      return (1 - av) * ((1 - au) * m.at<float>(v0, u0) + au * m.at<float>(v0, u0 + 1)) +
+             av * ((1 - au) * m.at<float>(v0 + 1, u0) + au * m.at<float>(v0 + 1, u0 + 1));
+    };
+    const Eigen::Vector2d current_px(bilinear(map_x), bilinear(map_y));
+    if (current_px.x() < 0 || current_px.y() < 0 || current_px.x() > grey.cols - 1 || current_px.y() > grey.rows - 1) continue;
+    // A corner hidden by an occluder moves with the occluder, not the ceiling: the warped view must
+    // still look like the reference there.
+    if (err[i] > options_.max_anchor_error) continue;
+    reference_norm.push_back(anchors_norm_[i]);
+    current_norm.push_back(camera_.undistort_to_normalized(current_px));
+  }
+}
+
 MarkerlessFrame MarkerlessRotationTracker::Track(const cv::Mat& bgr) {
   if (bgr.cols != camera_.width || bgr.rows != camera_.height || (bgr.type() != CV_8UC3 && bgr.type() != CV_8UC1))
     throw std::invalid_argument("markerless tracker: the frame must be 8-bit grey or BGR of the camera's size");
@@ -133,6 +222,13 @@ MarkerlessFrame MarkerlessRotationTracker::Track(const cv::Mat& bgr) {
     Reset();
     DetectNewFeatures(grey);
     previous_grey_ = grey;
+    reference_grey_ = grey;
+    anchors_px_ = points_px_;
+    anchors_norm_ = reference_norm_;
+    anchor_box_ = cv::boundingRect(anchors_px_) + cv::Size(1, 1);
+    anchor_box_ = cv::Rect(anchor_box_.x - options_.window_px, anchor_box_.y - options_.window_px,
+                           anchor_box_.width + 2 * options_.window_px, anchor_box_.height + 2 * options_.window_px) &
+                  cv::Rect(0, 0, grey.cols, grey.rows);
     has_reference_ = static_cast<int>(points_px_.size()) >= options_.min_inliers;
     out.ok = has_reference_;
     out.features = static_cast<int>(points_px_.size());
@@ -201,31 +297,18 @@ MarkerlessFrame MarkerlessRotationTracker::Track(const cv::Mat& bgr) {
   }
   out.rms_px = std::sqrt(sum2 / out.inliers) * camera_.fx;
 
-  // R and m under the pivot constraint, from the previous frame's answer.
-  double w[3] = {current_from_reference_w_.x(), current_from_reference_w_.y(), current_from_reference_w_.z()};
-  double m[3] = {plane_m_.x(), plane_m_.y(), plane_m_.z()};
-  ceres::Problem problem;
-  for (size_t i = 0; i < points_px_.size(); ++i) {
-    const Eigen::Vector2d cur = camera_.undistort_to_normalized(Eigen::Vector2d(points_px_[i].x, points_px_[i].y));
-    problem.AddResidualBlock(PivotHomographyResidual::Create(reference_norm_[i], cur, pivot_in_camera_mm_, camera_.fx),
-                             new ceres::CauchyLoss(1.0), w, m);
-  }
-  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PlanePrior, 3, 3>(new PlanePrior(plane_m_, options_.plane_prior * plane_m_.norm())),
-                           nullptr, m);
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_QR;
-  solver.max_num_iterations = 20;
-  solver.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
-  if (!summary.IsSolutionUsable() || !Eigen::Vector3d(w[0], w[1], w[2]).allFinite()) {
+  std::vector<Eigen::Vector2d> cur_norm;
+  for (const auto& p : points_px_) cur_norm.push_back(camera_.undistort_to_normalized(Eigen::Vector2d(p.x, p.y)));
+  if (!FitPivotHomography(reference_norm_, cur_norm)) {
     DetectNewFeatures(grey);
     return out;
   }
-  current_from_reference_w_ = Eigen::Vector3d(w[0], w[1], w[2]);
-  plane_m_ = Eigen::Vector3d(m[0], m[1], m[2]);
+  // Against the reference itself wherever its corners are in view: drift-free.
+  std::vector<Eigen::Vector2d> anchored_ref, anchored_cur;
+  AnchorToReference(grey, anchored_ref, anchored_cur);
+  out.anchored = static_cast<int>(anchored_ref.size());
+  if (out.anchored >= options_.min_inliers) FitPivotHomography(anchored_ref, anchored_cur);
   const Eigen::Matrix3d best = RotationFromAngleAxis(current_from_reference_w_);
-  current_from_reference_h_ = best + (pivot_in_camera_mm_ - best * pivot_in_camera_mm_) * plane_m_.transpose();
   out.ok = true;
   out.reference_from_camera = best.transpose();
   if (out.inliers < options_.min_features) DetectNewFeatures(grey);

@@ -21,7 +21,12 @@
 // pyramidal Lucas-Kanade with a forward-backward check, each keeping its reference-frame coordinates,
 // so the rotation is always measured against the reference frame, not chained from frame to frame. When
 // too few remain (occluded, left the view, rejected by RANSAC), new corners are detected in the region
-// and given reference coordinates through the current H^-1: only they inherit the current estimate's error.
+// and given reference coordinates through the current H^-1, inheriting the current estimate's error: over
+// thousands of frames with occluders passing, those generations would random-walk. So the estimate is
+// then anchored: the current frame is resampled into the reference view through H (a planar ceiling
+// then looks as it did, whatever the rotation), the reference frame's own corners are found in it by
+// Lucas-Kanade (a residual of a pixel or less), mapped back, and R and m are refitted on them alone
+// whenever enough are in view. The frame-to-frame tracks carry the estimate where they are not.
 //
 // Thread-safety: a MarkerlessRotationTracker holds the state of one camera stream and is not
 // thread-safe; use one per stream.
@@ -50,6 +55,8 @@ struct MarkerlessOptions {
   int min_inliers = 12;            // fewer: the frame is lost (the state stays, the next frame retries)
   double ceiling_distance_mm = 1400.0;  // first guess of the ceiling's distance (standard range 1100-1700)
   double plane_prior = 0.5;        // relative standard deviation of the prior holding m at its last value
+  double max_anchor_correction_px = 3.0;  // a reference corner found further from where H puts it is a mismatch
+  double max_anchor_error = 12.0;  // Lucas-Kanade's mean absolute patch difference (grey levels): above, occluded
   std::string Check() const;
 };
 
@@ -60,6 +67,7 @@ struct MarkerlessFrame {
   Eigen::Matrix3d reference_from_camera = Eigen::Matrix3d::Identity();
   int features = 0;    // tracked into this frame
   int inliers = 0;     // of the homography
+  int anchored = 0;    // reference-frame corners found again in this frame (0: none in view)
   double rms_px = 0;   // of the inliers, px
 };
 
@@ -76,11 +84,20 @@ class MarkerlessRotationTracker {
 
  private:
   void DetectNewFeatures(const cv::Mat& grey);
+  // Updates R, m and H from correspondences (undistorted normalised); false when the solve fails.
+  bool FitPivotHomography(const std::vector<Eigen::Vector2d>& reference_norm, const std::vector<Eigen::Vector2d>& current_norm);
+  void AnchorToReference(const cv::Mat& grey, std::vector<Eigen::Vector2d>& reference_norm,
+                         std::vector<Eigen::Vector2d>& current_norm) const;
 
   PinholeCamera camera_;
   MarkerlessOptions options_;
   cv::Rect roi_;
   cv::Mat previous_grey_;
+  cv::Mat reference_grey_;
+  cv::Mat reference_rays_;                       // CV_32FC2: undistorted normalised coordinates per pixel
+  std::vector<cv::Point2f> anchors_px_;          // the reference frame's corners, px
+  std::vector<Eigen::Vector2d> anchors_norm_;    // and normalised
+  cv::Rect anchor_box_;                          // around them, px
   std::vector<cv::Point2f> points_px_;           // where each feature is in the previous frame
   std::vector<Eigen::Vector2d> reference_norm_;  // its undistorted normalised reference coordinates
   Eigen::Vector3d pivot_in_camera_mm_;
