@@ -2796,7 +2796,7 @@
   },
   "/api/v1/sessions/{id}/report": {
    "get": {
-    "summary": "the session report (json now; html, pdf, csv come with the reporting issue)",
+    "summary": "the session report: json (the stored results), csv (sections: session, samples as the tool CSV of DESIGN.md, metrics, score, phases, events, alerts; layout in server/report/report_csv.h), html (printable, self-contained), pdf (A4, drawn with Cairo); csv, html and pdf come as attachments (Content-Disposition)",
     "x-roles": [
      "admin",
      "coordinator",
@@ -2805,7 +2805,7 @@
     ],
     "responses": {
      "200": {
-      "description": "report",
+      "description": "the report in the asked format (json when format is absent)",
       "content": {
        "application/json": {
         "schema": {
@@ -2836,6 +2836,22 @@
            "nullable": true
           }
          }
+        }
+       },
+       "text/csv": {
+        "schema": {
+         "type": "string"
+        }
+       },
+       "text/html": {
+        "schema": {
+         "type": "string"
+        }
+       },
+       "application/pdf": {
+        "schema": {
+         "type": "string",
+         "format": "binary"
         }
        }
       }
@@ -2880,8 +2896,8 @@
        }
       }
      },
-     "501": {
-      "description": "not available in this build",
+     "500": {
+      "description": "the report could not be drawn",
       "content": {
        "application/json": {
         "schema": {
@@ -2910,9 +2926,15 @@
       "in": "query",
       "required": false,
       "schema": {
-       "type": "string"
+       "type": "string",
+       "enum": [
+        "json",
+        "csv",
+        "html",
+        "pdf"
+       ]
       },
-      "description": "html|pdf|csv|json"
+      "description": "json (default), csv, html or pdf; anything else is 400 bad_query"
      }
     ]
    }

@@ -7,6 +7,7 @@
 #include "server/api/result_cache.h"
 #include "server/api/routes.h"
 #include "server/ingest/batch_parser.h"
+#include "server/report/report_format.h"
 
 namespace st::server::api {
 
@@ -244,19 +245,20 @@ void AddSessionRoutes(std::vector<Route>& routes, ServiceContext& ctx) {
                       else c.reply(200, TimelineJson(s, ctx));
                     }});
   routes.push_back({"GET", "/api/v1/sessions/{id}/report", kViewers, [&store, &ctx](Call& c) {
-                      const auto s = Visible(c, store);
-                      const std::string format = c.query("format").value_or("json");
-                      if (format == "html" || format == "pdf" || format == "csv")
-                        throw ApiError(ErrorCode::kNotImplemented, "format", "'" + format + "' comes with the reports");
-                      if (format != "json") throw ApiError(ErrorCode::kBadQuery, "format", "html, pdf, csv or json");
-                      nlohmann::json report = {{"session", ToJson(s)}, {"events", EventsJson(store, s.id)},
-                                               {"timeline", TimelineJson(s, ctx)}, {"metrics", nullptr},
-                                               {"score", nullptr}};
-                      if (const auto r = store.get_result(s.id)) {
-                        report["metrics"] = ParseStored(r->metrics_json);
-                        report["score"] = ParseStored(r->score_json);
-                      }
-                      c.reply(200, report);
+                      const auto s = Visible(c, store);  // 404, or 403 for another trainee's session
+                      const std::string name = c.query("format").value_or("json");
+                      const auto format = report::ParseFormat(name);
+                      if (!format) throw ApiError(ErrorCode::kBadQuery, "format", "html, pdf, csv or json");
+                      const auto gathered = report::GatherSessionReport(store, s.id);
+                      if (!gathered) throw ApiError(ErrorCode::kNotFound, "id", "session " + std::to_string(s.id));
+                      const nlohmann::json live =
+                          s.state == store::SessionState::kStopped ? nlohmann::json(nullptr) : ctx.pipeline.live_status(s.id);
+                      c.res.status = 200;
+                      c.res.set_content(report::RenderReport(*gathered, *format, live), report::MediaType(*format));
+                      // Files to keep are downloads; the JSON stays a plain API answer.
+                      if (*format != report::Format::kJson)
+                        c.res.set_header("Content-Disposition",
+                                         "attachment; filename=\"" + report::FileName(*gathered, *format) + "\"");
                     }});
 }
 

@@ -105,7 +105,7 @@ TEST_CASE("full flow: create, start, stream samples, stop, read metrics, score a
 
   const auto report = Expect(t.get(base + "/report?format=json"), 200, "GET", base + "/report");
   CHECK(report["metrics"]["ports"]["P1"]["insertions"] == 1);
-  Expect(t.get(base + "/report?format=pdf"), 501, "GET", base + "/report");
+  CHECK(t.get(base + "/report?format=pdf").text.rfind("%PDF-", 0) == 0);  // formats: tests/server/report/
 
   const auto list = Expect(t.get("/api/v1/sessions?state=stopped&limit=10"), 200, "GET", "/api/v1/sessions");
   CHECK(list["sessions"].size() == 1);
