@@ -249,7 +249,7 @@ void AddSessionRoutes(std::vector<Route>& routes, ServiceContext& ctx) {
                       const std::string name = c.query("format").value_or("json");
                       const auto format = report::ParseFormat(name);
                       if (!format) throw ApiError(ErrorCode::kBadQuery, "format", "html, pdf, csv or json");
-                      const auto gathered = report::GatherSessionReport(store, s.id);
+                      const auto gathered = report::GatherSessionReport(store, s.id, report::NeedsOf(*format));
                       if (!gathered) throw ApiError(ErrorCode::kNotFound, "id", "session " + std::to_string(s.id));
                       const nlohmann::json live =
                           s.state == store::SessionState::kStopped ? nlohmann::json(nullptr) : ctx.pipeline.live_status(s.id);

@@ -111,13 +111,13 @@ int Report(const std::vector<std::string>& argv) {
   CheckSchema(uri, db_file);
   const auto gathered = [&] {
     const auto store = store::OpenSqliteStore(uri);
-    return report::GatherSessionReport(*store, id);
+    return report::GatherSessionReport(*store, id, report::NeedsOf(*format));
   }();
   if (!gathered) throw std::invalid_argument(db_file + ": no session " + std::to_string(id));
   const std::string bytes = report::RenderReport(*gathered, *format);
   WriteAtomically(out, bytes);
   std::cerr << "wrote " << out.string() << " (" << report::FormatName(*format) << ", " << bytes.size() << " bytes, session "
-            << id << ", " << gathered->samples.size() << " samples)\n";
+            << id << ")\n";
   return 0;
 }
 

@@ -38,6 +38,7 @@ std::string DetailText(const std::string& json_text) {
     if (value.is_number()) v = FormatValue(value.get<double>());
     else if (value.is_string()) v = value.get<std::string>();
     else if (value.is_null()) continue;
+    if (v.empty()) continue;
     else v = value.dump();
     out += (out.empty() ? "" : ", ") + key + "=" + v;
   }
@@ -115,7 +116,12 @@ std::optional<ScoreCard> MakeScoreCard(const SessionReport& r) {
     c.explanation = c.method.empty() ? "Score method not recorded." : "Score method: " + c.method + ".";
   }
   if (const std::string note = TextAt(r.score, "note"); !note.empty()) c.explanation += " " + note + ".";
+  c.no_level = r.session.kind == "training"
+                   ? "No skill level: a level and what to practise need a cohort of scored trials for this task "
+                     "(smart-trocar cohort build)."
+                   : "No skill level: procedures are not skill-scored; the number is the basic time and path score.";
   if (r.score.contains("skill") && r.score["skill"].is_object()) {
+    c.no_level.clear();
     const auto& skill = r.score["skill"];
     c.level = LevelName(TextAt(skill, "level"));
     if (skill.contains("probabilities") && skill["probabilities"].is_object()) {

@@ -33,6 +33,8 @@ struct ScoreCard {
   std::string level;             // "novice" / "intermediate" / "expert", empty without a cohort
   std::array<std::optional<double>, 3> probabilities;  // N, I, E
   std::vector<Practice> practice;                      // the three things to practise, at most
+  // Why there is no level, when there is none.
+  std::string no_level;
 };
 // Nothing until the session has a stored score.
 std::optional<ScoreCard> MakeScoreCard(const SessionReport& report);

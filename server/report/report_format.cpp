@@ -39,6 +39,12 @@ std::string FileName(const SessionReport& report, Format f) {
   return "session-" + std::to_string(report.session.id) + "-report." + FormatName(f);
 }
 
+GatherOptions NeedsOf(Format f) {
+  GatherOptions options;
+  options.samples = f != Format::kJson;
+  return options;
+}
+
 std::string RenderReport(const SessionReport& report, Format f, const nlohmann::json& live_status) {
   switch (f) {
     case Format::kJson: return ReportJson(report, live_status).dump();

@@ -21,6 +21,9 @@ const char* MediaType(Format f);
 // "session-12-report.pdf"
 std::string FileName(const SessionReport& report, Format f);
 
+// What format f needs from the store.
+GatherOptions NeedsOf(Format f);
+
 // The report's bytes in format f; live_status as in ReportJson (only the JSON carries it).
 std::string RenderReport(const SessionReport& report, Format f, const nlohmann::json& live_status = nullptr);
 

@@ -84,8 +84,7 @@ void ScoreSection(std::ostream& o, const SessionReport& r) {
         << std::lround(p * 100) << " %</meter><span>" << std::lround(p * 100) << " %</span></div>\n";
     }
   } else {
-    o << "<p class=\"muted\">No skill level: a level and what to practise need a cohort of scored trials for this task "
-         "(<code>smart-trocar cohort build</code>).</p>";
+    o << "<p class=\"muted\">" << HtmlEscape(card->no_level) << "</p>";
   }
   o << "</div></div>\n";
   if (!card->practice.empty()) {
@@ -116,7 +115,7 @@ void MetricSection(std::ostream& o, const SessionReport& r) {
       o << "<td class=\"num\">"
         << (m.expert_mean ? FormatValue(*m.expert_mean) + " &plusmn; " + FormatValue(m.expert_sd.value_or(NAN)) : "-")
         << "</td><td class=\"num\">"
-        << (m.ahead_of_experts_pct ? FormatValue(std::round(*m.ahead_of_experts_pct)) + " %" : "-") << "</td>";
+        << (m.ahead_of_experts_pct ? std::to_string(std::lround(*m.ahead_of_experts_pct)) + " %" : "-") << "</td>";
     }
     o << "</tr>\n";
   }

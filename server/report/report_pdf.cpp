@@ -167,8 +167,7 @@ void ScoreCardBlock(Pages& p, const SessionReport& r) {
     }
   } else {
     cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-    for (const auto& line : WrapText(cr, "No skill level: a level and what to practise need a cohort of scored trials for "
-                                         "this task (smart-trocar cohort build).", kBodyPt, p.width() - 215)) {
+    for (const auto& line : WrapText(cr, card->no_level, kBodyPt, p.width() - 215)) {
       DrawText(cr, rx, ry + 7, line, kBodyPt);
       ry += 11;
     }
@@ -259,7 +258,7 @@ void MetricTable(Pages& p, const SessionReport& r) {
                                     m.lower_is_better ? "lower" : m.higher_is_better ? "higher" : ""};
     if (compared) {
       row.push_back(m.expert_mean ? FormatValue(*m.expert_mean) + " \xC2\xB1 " + FormatValue(m.expert_sd.value_or(NAN)) : "-");
-      row.push_back(m.ahead_of_experts_pct ? FormatValue(std::round(*m.ahead_of_experts_pct)) + " %" : "-");
+      row.push_back(m.ahead_of_experts_pct ? std::to_string(std::lround(*m.ahead_of_experts_pct)) + " %" : "-");
     }
     table.push_back(std::move(row));
   }

@@ -46,7 +46,7 @@ double SessionReport::duration_s() const {
   return static_cast<double>(samples.back().t_us - samples.front().t_us) * 1e-6;
 }
 
-std::optional<SessionReport> GatherSessionReport(store::Store& store, store::Id session_id) {
+std::optional<SessionReport> GatherSessionReport(store::Store& store, store::Id session_id, GatherOptions options) {
   auto session = store.get_session(session_id);
   if (!session) return std::nullopt;
   SessionReport r;
@@ -57,7 +57,7 @@ std::optional<SessionReport> GatherSessionReport(store::Store& store, store::Id 
   if (session->procedure_type_id) r.procedure_type = store.get_procedure_type(*session->procedure_type_id);
   if (session->trainee_id) r.trainee = store.get_trainee(*session->trainee_id);
   for (auto& i : store.list_instruments()) r.instruments.emplace(i.code, i);
-  r.samples = store.read_samples(session_id);
+  if (options.samples) r.samples = store.read_samples(session_id);
   for (auto& s : r.samples) {
     if (s.code.empty()) continue;
     const auto it = r.instruments.find(s.code);

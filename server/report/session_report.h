@@ -49,7 +49,12 @@ struct SessionReport {
   double duration_s() const;
 };
 
+// What to read: the JSON report carries no samples, so it need not read an hour of them.
+struct GatherOptions {
+  bool samples = true;  // false: samples and series stay empty
+};
+
 // The report of one session, or nothing when the store has no such session. Reads only.
-std::optional<SessionReport> GatherSessionReport(store::Store& store, store::Id session_id);
+std::optional<SessionReport> GatherSessionReport(store::Store& store, store::Id session_id, GatherOptions options = {});
 
 }  // namespace st::server::report

@@ -211,7 +211,8 @@ TEST_CASE("report html: a printable self-contained page without scripts or outsi
 
 TEST_CASE("report pdf: valid A4 pages that poppler renders to PNG", "[server][report]") {
   TestService t({}, Parts());
-  const auto id = RecordTraining(t, Intermediate(), 10);
+  // Close to the cohort's experts, so that the score card has something to say either way.
+  const auto id = RecordTraining(t, {1.2, 0.3, 0.11, 0.0, 6}, 10);
   const auto d = Get(t, "/api/v1/sessions/" + std::to_string(id) + "/report?format=pdf");
   REQUIRE(d.status == 200);
   CHECK(d.content_type == "application/pdf");
@@ -339,4 +340,44 @@ TEST_CASE("smart-trocar report writes each format from the database without modi
   CHECK_THAT(run.out, Catch::Contains("no such database file"));
   CHECK(!fs::exists(out / "x.pdf"));
   CHECK(ReadAll(db) == before);
+}
+
+TEST_CASE("report of a procedure: its phases, events and alerts in every format", "[server][report]") {
+  TestService t;
+  const auto room = t.post("/api/v1/rooms", {{"name", "OR 3"}});
+  const auto type = t.post("/api/v1/procedure-types", {{"name", "cholecystectomy"}, {"expected_duration_s", 3600}});
+  const auto session = t.post("/api/v1/sessions", {{"kind", "procedure"}, {"room", room.body["id"]}, {"procedure_type", type.body["id"]}},
+                              "coordinator");
+  REQUIRE(session.status == 201);
+  const std::int64_t id = session.body["id"];
+  const std::string base = "/api/v1/sessions/" + std::to_string(id);
+  REQUIRE(t.post(base + "/start", nlohmann::json::object(), "coordinator").status == 200);
+  for (int s = 0; s < 12; ++s)
+    for (const std::string port : {"P1", "P2"})
+      REQUIRE(t.post(base + "/samples", st::testing::SyntheticBatch(port, s, s, 30, port == "P1" ? "red+blue" : "green+green"), "device")
+                  .status == 200);
+  // While running, the JSON report is the live one, with the live analysis' status.
+  const auto live = t.get(base + "/report", "coordinator");
+  REQUIRE(live.status == 200);
+  CHECK(live.body["timeline"]["live"] == true);
+  CHECK(live.body["timeline"]["status"]["in_procedure"] == true);
+  REQUIRE(t.post(base + "/stop", nlohmann::json::object(), "coordinator").status == 200);
+  t.store().add_alerts({{0, id, 5000000, "P1", "tip_speed", 812.5, "{\"limit_mm_s\": 500}"}});
+
+  const auto csv = Get(t, base + "/report?format=csv", "coordinator");
+  REQUIRE(csv.status == 200);
+  const auto phases_at = csv.body.find("[phases]\nphase,from_s,to_s\n");
+  REQUIRE(phases_at != std::string::npos);
+  CHECK(csv.body.compare(phases_at + 26, 1, "[") != 0);  // at least one phase row before the next section
+  CHECK(csv.body.find("\n5.000000,P1,tip_speed,812.5,") != std::string::npos);
+  const auto html = Get(t, base + "/report?format=html", "coordinator");
+  REQUIRE(html.status == 200);
+  CHECK(html.body.find("<h2>Phases</h2>") != std::string::npos);
+  CHECK(html.body.find("ALERT tip_speed = 812") != std::string::npos);
+  CHECK(html.body.find("Procedure") != std::string::npos);
+  const auto pdf = Get(t, base + "/report?format=pdf", "coordinator");
+  REQUIRE(pdf.status == 200);
+  CHECK(pdf.body.rfind("%PDF-", 0) == 0);
+  CHECK(CountPdfPages(pdf.body) >= 2);
+  Save(ArtifactDir("procedure") / "report.pdf", pdf.body);
 }
