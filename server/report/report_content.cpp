@@ -52,6 +52,10 @@ std::string FormatValue(double v) {
   char buf[48];
   const double a = std::fabs(v);
   if (a == 0) return "0";
+  if (a < 1e7 && v == std::round(v)) {  // counts and whole numbers without decimals
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+    return buf;
+  }
   if (a >= 1e7 || a < 1e-4) std::snprintf(buf, sizeof buf, "%.3g", v);
   else if (a >= 1000) std::snprintf(buf, sizeof buf, "%.0f", v);
   else if (a >= 100) std::snprintf(buf, sizeof buf, "%.1f", v);
@@ -159,6 +163,28 @@ std::vector<MetricRow> MetricRows(const SessionReport& r) {
       if (row.percentile && row.higher_is_better) row.ahead_of_experts_pct = *row.percentile;
     }
     rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+std::string MetricsError(const SessionReport& r) {
+  const std::string error = TextAt(r.metrics, "engine_error");
+  return error.empty() ? "" : "The metrics engine could not analyse this session: " + error;
+}
+
+std::vector<InstrumentRow> InstrumentRows(const SessionReport& r) {
+  std::vector<InstrumentRow> rows;
+  if (!r.metrics.is_object() || !r.metrics.contains("engine") || !r.metrics["engine"].is_object()) return rows;
+  const auto& list = r.metrics["engine"].contains("instruments") ? r.metrics["engine"]["instruments"] : nlohmann::json();
+  if (!list.is_array()) return rows;
+  for (const auto& i : list) {
+    const std::string port = TextAt(i, "port"), code = TextAt(i, "code");
+    std::string name = TextAt(i, "instrument");
+    if (const auto it = r.instruments.find(code); it != r.instruments.end()) name = it->second.name;
+    const bool named = !name.empty() && name != code;
+    const auto num = [&](const char* key) { return NumberAt(i, key).value_or(NAN); };
+    rows.push_back({port + " " + (named ? name + " (" + code + ")" : code), num("present_time_s"), num("path_length_mm"),
+                    num("mean_speed_mm_s"), num("economy_of_motion"), num("idle_time_s"), num("submovements")});
   }
   return rows;
 }

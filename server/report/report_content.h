@@ -51,6 +51,17 @@ struct MetricRow {
 // The engine's session summary in MetricCatalog() order; empty without stored metrics.
 std::vector<MetricRow> MetricRows(const SessionReport& report);
 
+// Why there are no metrics when the engine failed on the session ("" otherwise).
+std::string MetricsError(const SessionReport& report);
+
+// One instrument's key figures, for the left-hand / right-hand comparison.
+struct InstrumentRow {
+  std::string label;  // "P1 Maryland grasper (red+blue)"
+  double present_time_s = 0, path_length_mm = 0, mean_speed_mm_s = 0, economy_of_motion = 0, idle_time_s = 0,
+         submovements = 0;
+};
+std::vector<InstrumentRow> InstrumentRows(const SessionReport& report);
+
 // Number formatting for the tables: three significant digits at least, no exponent for everyday
 // magnitudes ("1234", "12.3", "0.0123").
 std::string FormatValue(double v);

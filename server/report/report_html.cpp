@@ -99,7 +99,8 @@ void MetricSection(std::ostream& o, const SessionReport& r) {
   o << "<h2>Dexterity metrics</h2>\n";
   const auto rows = MetricRows(r);
   if (rows.empty()) {
-    o << "<p class=\"muted\">No metrics stored for this session yet.</p>\n";
+    const std::string error = MetricsError(r);
+    o << "<p class=\"muted\">" << HtmlEscape(error.empty() ? "No metrics stored for this session yet." : error) << "</p>\n";
     return;
   }
   bool compared = false;
@@ -125,6 +126,20 @@ void MetricSection(std::ostream& o, const SessionReport& r) {
 void Figure(std::ostream& o, const SessionReport& r, Plot plot, double w, double h, const std::string& alt) {
   o << "<figure><img alt=\"" << HtmlEscape(alt) << "\" width=\"" << w << "\" height=\"" << h
     << "\" src=\"data:image/svg+xml;base64," << Base64(PlotSvg(r, plot, w, h)) << "\"></figure>\n";
+}
+
+void InstrumentSection(std::ostream& o, const SessionReport& r) {
+  const auto rows = InstrumentRows(r);
+  if (rows.empty()) return;
+  o << "<h2>Per instrument</h2>\n<table><thead><tr><th>instrument</th><th class=\"num\">tracked</th>"
+       "<th class=\"num\">path (mm)</th><th class=\"num\">mean speed (mm/s)</th><th class=\"num\">economy</th>"
+       "<th class=\"num\">idle (s)</th><th class=\"num\">sub-movements</th></tr></thead><tbody>\n";
+  for (const auto& i : rows)
+    o << "<tr><td>" << HtmlEscape(i.label) << "</td><td class=\"num\">" << FormatClock(i.present_time_s)
+      << "</td><td class=\"num\">" << FormatValue(i.path_length_mm) << "</td><td class=\"num\">" << FormatValue(i.mean_speed_mm_s)
+      << "</td><td class=\"num\">" << FormatValue(i.economy_of_motion) << "</td><td class=\"num\">" << FormatValue(i.idle_time_s)
+      << "</td><td class=\"num\">" << FormatValue(i.submovements) << "</td></tr>\n";
+  o << "</tbody></table>\n";
 }
 
 void EventSection(std::ostream& o, const SessionReport& r) {
@@ -182,6 +197,7 @@ std::string ReportHtml(const SessionReport& r) {
   o << "<h2 class=\"page-break\">Motion</h2>\n";
   Figure(o, r, Plot::kSpeed, 720, 300, "tip speed of each instrument over the session");
   Figure(o, r, Plot::kPath, 720, 480, "tip path of each instrument seen from above, room x-y plane");
+  InstrumentSection(o, r);
   EventSection(o, r);
   o << "</main>\n<footer>Smart-Trocar &middot; " << HtmlEscape(r.title()) << " &middot; generated " << HtmlEscape(r.generated_at)
     << ". Metrics: analytics/metrics (formulas in instrument_metrics.h); speed plotted from the same resampled, "

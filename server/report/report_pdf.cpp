@@ -241,7 +241,8 @@ void MetricTable(Pages& p, const SessionReport& r) {
   p.heading("Dexterity metrics");
   const auto rows = MetricRows(r);
   if (rows.empty()) {
-    p.note("No metrics stored for this session yet.");
+    const std::string error = MetricsError(r);
+    p.note(error.empty() ? "No metrics stored for this session yet." : FitText(p.cr(), error, kBodyPt, p.width()));
     return;
   }
   bool compared = false;
@@ -273,6 +274,20 @@ void PlotsPage(Pages& p, const SessionReport& r) {
   p.y() += speed_h + 14;
   DrawPathPlot(p.cr(), {p.left(), p.y(), p.width(), path_h}, r.series);
   p.y() += path_h + 8;
+}
+
+void InstrumentTable(Pages& p, const SessionReport& r) {
+  const auto rows = InstrumentRows(r);
+  if (rows.empty()) return;
+  p.heading("Per instrument");
+  std::vector<std::vector<std::string>> table;
+  for (const auto& i : rows)
+    table.push_back({i.label, FormatClock(i.present_time_s), FormatValue(i.path_length_mm), FormatValue(i.mean_speed_mm_s),
+                     FormatValue(i.economy_of_motion), FormatValue(i.idle_time_s), FormatValue(i.submovements)});
+  Table(p, {{"instrument", 0, 168, Align::kLeft}, {"tracked", 172, 48, Align::kRight}, {"path (mm)", 226, 54, Align::kRight},
+            {"speed (mm/s)", 286, 60, Align::kRight}, {"economy", 352, 42, Align::kRight},
+            {"idle (s)", 400, 40, Align::kRight}, {"sub-movements", 448, 63, Align::kRight}},
+        table);
 }
 
 void PhasesAndEvents(Pages& p, const SessionReport& r) {
@@ -311,6 +326,7 @@ std::string ReportPdf(const SessionReport& r) {
     MetricTable(p, r);
     p.new_page();
     PlotsPage(p, r);
+    InstrumentTable(p, r);
     PhasesAndEvents(p, r);
     if (const cairo_status_t status = p.finish(); status != CAIRO_STATUS_SUCCESS)
       throw std::runtime_error(std::string("cairo pdf: ") + cairo_status_to_string(status));

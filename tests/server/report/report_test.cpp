@@ -202,6 +202,10 @@ TEST_CASE("report html: a printable self-contained page without scripts or outsi
   CHECK(d.body.find("Test Trainee") != std::string::npos);
   CHECK(d.body.find("What to practise") != std::string::npos);
   CHECK(d.body.find("economy of motion") != std::string::npos);
+  // Both hands compared, named from the instrument catalog.
+  CHECK(d.body.find("<h2>Per instrument</h2>") != std::string::npos);
+  CHECK(d.body.find("P1 Maryland grasper (red+blue)") != std::string::npos);
+  CHECK(d.body.find("P2 Needle holder (green+green)") != std::string::npos);
   std::size_t plots = 0;
   for (auto at = d.body.find("src=\"data:image/svg+xml;base64,"); at != std::string::npos;
        at = d.body.find("src=\"data:image/svg+xml;base64,", at + 1))
