@@ -128,6 +128,7 @@ int TrackTrocar(const st::cli::Args& args) {
   job.out = args.get("out");
   if (const auto p = args.get_optional("poster")) job.poster = *p;
   if (const auto a = args.get_optional("aruco-area")) job.aruco_area = *a;
+  if (const auto m = args.get_optional("markerless")) job.markerless_roi = *m;
   if (const auto v = args.get_optional("video")) job.video = *v;
   if (const auto f = args.get_optional("frames")) job.frames = *f;
   if (const auto r = args.get_optional("rig")) job.rig = *r;
@@ -147,7 +148,8 @@ int Track(const std::vector<std::string>& argv) {
   st::cli::Args args(
       "smart-trocar track --endoscope --camera CAM [--stereo STEREO_CAM] (--video FILE | --frames DIR) --out endo.csv\n"
       "       smart-trocar track --camera CAM (--poster MAP | --aruco-area WxH) (--video FILE | --frames DIR) --out poses.csv "
-      "[--rig RIG --catalog CATALOG --tools tools.csv]",
+      "[--rig RIG --catalog CATALOG --tools tools.csv]\n"
+      "       smart-trocar track --camera CAM --markerless X,Y,W,H --rig RIG (--video FILE | --frames DIR) --out poses.csv",
       std::string("Tracks instruments frame by frame. --endoscope: markerless instruments in laparoscope video, "
                   "monocular (Frangi shaft edges, 3D from the shaft radius) or with --stereo (Hough line pairs, "
                   "tip triangulated). STEREO_CAM holds the right camera (camera-file keys) and R, T of "
@@ -162,11 +164,14 @@ int Track(const std::vector<std::string>& argv) {
           "Without --endoscope: trocar mode, the camera's pose in the room from the ceiling poster (--poster) or an "
           "ArUco board (--aruco-area), written as the pose CSV frame,t_s,valid,x_mm,y_mm,z_mm,qw,qx,qy,qz,rms_px,points "
           "(room_from_camera; valid=0 where no pose was found); with --rig/--catalog/--tools also the disc marker "
-          "into the tool CSV of DESIGN.md.");
+          "into the tool CSV of DESIGN.md. --markerless: no poster; the rotation relative to the first frame from ceiling "
+          "features (KLT) in the region X,Y,W,H (px), the camera turning about the rig's pivot; the pose CSV then holds "
+          "the camera in the first frame's camera frame (mm), not in the room.");
   args.flag("endoscope", "track instruments in laparoscope video")
       .option("poster", "MAP", "trocar mode: the poster map")
       .option("aruco-area", "WxH", "trocar mode: an ArUco grid board for that area (mm) instead of a poster")
-      .option("rig", "RIG", "trocar mode: rig.json (port, trocar_from_camera) for instruments")
+      .option("markerless", "X,Y,W,H", "trocar mode without a poster: rotation from ceiling features in that region")
+      .option("rig", "RIG", "trocar mode: rig.json (port, trocar_from_camera) for instruments and the markerless pivot")
       .option("catalog", "CATALOG", "trocar mode: instruments.json")
       .option("tools", "FILE", "trocar mode: the tool CSV (DESIGN.md), with --rig and --catalog")
       .flag("full-detection", "trocar mode: detect over the whole image every frame (no tracking mode)")

@@ -80,3 +80,46 @@ TEST_CASE("track refuses a frame size that differs from the camera file, and an 
   CHECK_THAT(run.out, Catch::Contains("bad_poster.json"));
   CHECK_FALSE(fs::exists(d / "never.csv"));
 }
+
+TEST_CASE("track --markerless gives the rotation from the first frame without the poster's map", "[server][track]") {
+  const fs::path d = SimulatedTrocarSequence();
+  const fs::path out = d / "markerless.csv";
+  const auto run = RunCli("track --camera " + (d / "camera.yaml").string() + " --markerless 80,60,480,360 --rig " +
+                          (d / "rig.json").string() + " --frames " + (d / "frames").string() + " --out " + out.string());
+  INFO(run.out);
+  REQUIRE(run.exit_code == 0);
+  std::ifstream in(out);
+  const auto rows = st::server::ReadPoseCsv(in, out.string());
+  const auto truth = nlohmann::json::parse(std::ifstream(d / "truth.json"));
+  REQUIRE(rows.size() == truth["frames"].size());
+  auto pose = [&](std::size_t i) {
+    const auto& t = truth["frames"][i]["room_from_camera"];
+    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+    p.translation() = Eigen::Vector3d(t["position_mm"][0], t["position_mm"][1], t["position_mm"][2]);
+    p.linear() = Eigen::Quaterniond(t["quaternion_wxyz"][0], t["quaternion_wxyz"][1], t["quaternion_wxyz"][2],
+                                    t["quaternion_wxyz"][3]).toRotationMatrix();
+    return p;
+  };
+  const Eigen::Isometry3d room_from_reference = pose(0);
+  int valid = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (!rows[i].valid) continue;
+    ++valid;
+    const Eigen::Isometry3d expected = room_from_reference.inverse() * pose(i);  // in the first frame's camera frame
+    // The issue's drift bound (0.5 degrees over 60 s) holds a fortiori over a few frames; the camera
+    // centre follows from the rig's pivot, as exact as the rig.
+    CHECK(st::vision::RotationErrorRad(rows[i].room_from_camera, expected) * 180 / M_PI < 0.1);
+    CHECK(st::vision::TranslationErrorMm(rows[i].room_from_camera, expected) < 1.0);
+  }
+  CHECK(valid == static_cast<int>(rows.size()));
+
+  auto refused = RunCli("track --camera " + (d / "camera.yaml").string() + " --markerless 80,60,480,360 --frames " +
+                        (d / "frames").string() + " --out " + (d / "never.csv").string());
+  CHECK(refused.exit_code != 0);
+  CHECK_THAT(refused.out, Catch::Contains("--rig"));
+  refused = RunCli("track --camera " + (d / "camera.yaml").string() + " --markerless 80,60,480 --rig " + (d / "rig.json").string() +
+                   " --frames " + (d / "frames").string() + " --out " + (d / "never.csv").string());
+  CHECK(refused.exit_code != 0);
+  CHECK_THAT(refused.out, Catch::Contains("X,Y,W,H"));
+  CHECK_FALSE(fs::exists(d / "never.csv"));
+}
