@@ -28,6 +28,16 @@ fs::path SimulatedTrocarSequence() {
   return dir;
 }
 
+// Frame i's room_from_camera as simulate wrote it.
+Eigen::Isometry3d TruthPose(const nlohmann::json& truth, std::size_t i) {
+  const auto& t = truth["frames"][i]["room_from_camera"];
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  p.translation() = Eigen::Vector3d(t["position_mm"][0], t["position_mm"][1], t["position_mm"][2]);
+  p.linear() = Eigen::Quaterniond(t["quaternion_wxyz"][0], t["quaternion_wxyz"][1], t["quaternion_wxyz"][2],
+                                  t["quaternion_wxyz"][3]).toRotationMatrix();
+  return p;
+}
+
 }  // namespace
 
 TEST_CASE("track writes one pose row per frame, close to the simulated truth", "[server][track]") {
@@ -46,11 +56,7 @@ TEST_CASE("track writes one pose row per frame, close to the simulated truth", "
     CHECK(rows[i].frame == static_cast<long long>(i));
     if (!rows[i].valid) continue;
     ++valid;
-    const auto& t = truth["frames"][i]["room_from_camera"];
-    Eigen::Isometry3d expected = Eigen::Isometry3d::Identity();
-    expected.translation() = Eigen::Vector3d(t["position_mm"][0], t["position_mm"][1], t["position_mm"][2]);
-    expected.linear() = Eigen::Quaterniond(t["quaternion_wxyz"][0], t["quaternion_wxyz"][1], t["quaternion_wxyz"][2],
-                                           t["quaternion_wxyz"][3]).toRotationMatrix();
+    const Eigen::Isometry3d expected = TruthPose(truth, i);
     // Per-frame bounds an order looser than the issue's medians: this checks the wiring, not accuracy.
     CHECK(st::vision::TranslationErrorMm(rows[i].room_from_camera, expected) < 5.0);
     CHECK(st::vision::RotationErrorRad(rows[i].room_from_camera, expected) * 180 / M_PI < 0.5);
@@ -92,20 +98,12 @@ TEST_CASE("track --markerless gives the rotation from the first frame without th
   const auto rows = st::server::ReadPoseCsv(in, out.string());
   const auto truth = nlohmann::json::parse(std::ifstream(d / "truth.json"));
   REQUIRE(rows.size() == truth["frames"].size());
-  auto pose = [&](std::size_t i) {
-    const auto& t = truth["frames"][i]["room_from_camera"];
-    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-    p.translation() = Eigen::Vector3d(t["position_mm"][0], t["position_mm"][1], t["position_mm"][2]);
-    p.linear() = Eigen::Quaterniond(t["quaternion_wxyz"][0], t["quaternion_wxyz"][1], t["quaternion_wxyz"][2],
-                                    t["quaternion_wxyz"][3]).toRotationMatrix();
-    return p;
-  };
-  const Eigen::Isometry3d room_from_reference = pose(0);
+  const Eigen::Isometry3d room_from_reference = TruthPose(truth, 0);
   int valid = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     if (!rows[i].valid) continue;
     ++valid;
-    const Eigen::Isometry3d expected = room_from_reference.inverse() * pose(i);  // in the first frame's camera frame
+    const Eigen::Isometry3d expected = room_from_reference.inverse() * TruthPose(truth, i);  // in the first frame's camera frame
     // The issue's drift bound (0.5 degrees over 60 s) holds a fortiori over a few frames; the camera
     // centre follows from the rig's pivot, as exact as the rig.
     CHECK(st::vision::RotationErrorRad(rows[i].room_from_camera, expected) * 180 / M_PI < 0.1);
