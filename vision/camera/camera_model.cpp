@@ -108,9 +108,21 @@ std::string lower_extension(const std::filesystem::path& p) {
   return e;
 }
 
+// OpenCV allocates rows x cols before it reads the data: a file claiming a huge matrix would take
+// gigabytes (found by fuzz/fuzz_camera). Refuse sizes that the data in the file cannot fill.
+void check_matrix_node(const cv::FileNode& node, const std::string& key, const std::string& where) {
+  if (!node.isMap()) return;  // not a matrix at all: the read below refuses it
+  const cv::FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
+  const bool sized = rows.isInt() && cols.isInt() && static_cast<int>(rows) > 0 && static_cast<int>(cols) > 0;
+  const double cells = sized ? static_cast<double>(static_cast<int>(rows)) * static_cast<int>(cols) : 0.0;
+  if (!sized || data.empty() || cells > static_cast<double>(data.size()) || cells > 1e6)
+    throw std::invalid_argument(where + ": key '" + key + "' is not an OpenCV matrix whose rows x cols match its data");
+}
+
 cv::Mat read_matrix(const cv::FileStorage& fs, const std::string& key, const std::string& where) {
   const cv::FileNode node = fs[key];
   if (node.empty()) throw std::invalid_argument(where + ": missing key '" + key + "'");
+  check_matrix_node(node, key, where);
   cv::Mat m;
   try {
     node >> m;
@@ -169,8 +181,13 @@ PinholeCamera LoadCamera(const std::filesystem::path& path) {
     c.avg_reprojection_error = static_cast<double>(e);
   }
   if (const cv::FileNode e = fs["per_view_reprojection_errors"]; !e.empty()) {
+    check_matrix_node(e, "per_view_reprojection_errors", where);
     cv::Mat m;
-    e >> m;
+    try {
+      e >> m;
+    } catch (const cv::Exception&) {
+      throw std::invalid_argument(where + ": key 'per_view_reprojection_errors' is not an OpenCV matrix");
+    }
     m.convertTo(m, CV_64F);
     for (std::size_t i = 0; i < m.total(); ++i) c.per_view_errors.push_back(m.at<double>(static_cast<int>(i)));
   }
