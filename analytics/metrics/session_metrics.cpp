@@ -1,10 +1,14 @@
 #include "analytics/metrics/session_metrics.h"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
 #include <cstdint>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <stdexcept>
 
 #include "analytics/metrics/metric_catalog.h"
@@ -14,6 +18,7 @@ namespace st::analytics {
 std::string SessionMetricsOptions::Check() const {
   if (auto why = trajectory.Check(); !why.empty()) return "trajectory: " + why;
   if (auto why = metrics.Check(); !why.empty()) return "metrics: " + why;
+  if (max_threads < 0) return "max_threads must not be negative";
   return {};
 }
 
@@ -85,15 +90,38 @@ SessionMetrics ComputeSessionMetrics(const std::vector<InstrumentTrack>& tracks,
     if (tracks[i].port != tracks[hand[0]].port && (hand[1] == SIZE_MAX || tracks[i].size() > tracks[hand[1]].size())) hand[1] = i;
   std::optional<Trajectory> hand_trajectory[2];
   std::int64_t first = std::numeric_limits<std::int64_t>::max(), last = std::numeric_limits<std::int64_t>::min();
+  // Each instrument on a worker (next index from a shared counter); results land in their slots, so the
+  // order, and every number, is that of a sequential loop.
+  std::vector<std::optional<InstrumentMetrics>> metrics(tracks.size());
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < tracks.size();) {
+      if (tracks[i].size() == 0) continue;
+      try {
+        Trajectory trajectory = BuildTrajectory(tracks[i], options.trajectory);
+        metrics[i] = ComputeInstrumentMetrics(trajectory, options.metrics);
+        for (int h = 0; h < 2; ++h)
+          if (i == hand[h]) hand_trajectory[h] = std::move(trajectory);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  const std::size_t hardware = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t threads = std::min<std::size_t>(tracks.size(), options.max_threads > 0 ? static_cast<std::size_t>(options.max_threads) : hardware);
+  std::vector<std::thread> workers;
+  for (std::size_t t = 1; t < threads; ++t) workers.emplace_back(work);
+  work();
+  for (auto& w : workers) w.join();
+  if (failure) std::rethrow_exception(failure);
   for (std::size_t i = 0; i < tracks.size(); ++i) {
-    const InstrumentTrack& track = tracks[i];
-    if (track.size() == 0) continue;
-    Trajectory trajectory = BuildTrajectory(track, options.trajectory);
-    out.instruments.push_back(ComputeInstrumentMetrics(trajectory, options.metrics));
-    first = std::min(first, track.t_us.front());
-    last = std::max(last, track.t_us.back());
-    for (int h = 0; h < 2; ++h)
-      if (i == hand[h]) hand_trajectory[h] = std::move(trajectory);
+    if (!metrics[i]) continue;
+    out.instruments.push_back(std::move(*metrics[i]));
+    first = std::min(first, tracks[i].t_us.front());
+    last = std::max(last, tracks[i].t_us.back());
   }
   std::map<std::string, double> values = Summarise(out.instruments, out.instruments.empty() ? 0 : last - first);
   if (hand_trajectory[0] && hand_trajectory[1]) {

@@ -27,6 +27,9 @@ namespace st::analytics {
 struct SessionMetricsOptions {
   TrajectoryOptions trajectory;
   MetricsOptions metrics;
+  // Instruments are independent: up to this many are processed at once on their own threads (0: one per
+  // hardware thread). Results do not depend on it.
+  int max_threads = 0;
   std::string Check() const;
 };
 
