@@ -25,3 +25,14 @@ endfunction()
 st_add_test_suite(test_vision vision st_vision st_analytics)
 st_add_test_suite(test_analytics analytics st_analytics)
 st_add_test_suite(test_server server st_server)
+
+# Browser tests of the web pages (tests/browser/run.mjs): Debian's headless chromium driven by
+# playwright-core (`npm ci` in tests/browser, done by scripts/setup) against a real `smart-trocar serve`.
+# The script exits 77 (skipped, with the reason) when chromium or node_modules are missing.
+find_program(ST_NODE node)
+if(ST_NODE)
+  add_test(NAME "browser: web pages"
+           COMMAND ${ST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.mjs --binary $<TARGET_FILE:smart-trocar>
+                   --screenshots ${CMAKE_BINARY_DIR}/browser-screenshots)
+  set_tests_properties("browser: web pages" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

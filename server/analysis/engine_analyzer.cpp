@@ -64,6 +64,12 @@ class MonitorLive final : public LiveAnalysis {
     s["t_s"] = latest_us_ * 1e-6;
     s["model"] = monitor_.model().name;
     s["in_procedure"] = monitor_.in_procedure();
+    // The model's expected phase plan, for the room page's timeline: median and 10-90 % duration of each.
+    nlohmann::json plan = nlohmann::json::array();
+    for (const auto& p : monitor_.model().phases)
+      plan.push_back({{"phase", p.name}, {"median_s", p.duration.Median()}, {"p10_s", p.duration.Quantile(0.1)},
+                      {"p90_s", p.duration.Quantile(0.9)}, {"presence", p.presence}});
+    s["plan"] = plan;
     s["predicted_end_s"] = nullptr;
     if (prediction_) {
       s["prediction"] = server::PredictionToJson(*prediction_);

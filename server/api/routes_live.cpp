@@ -53,7 +53,9 @@ void AddLiveRoutes(std::vector<Route>& routes, ServiceContext& ctx) {
                       if (!ctx.store.get_room(c.id()))
                         throw ApiError(ErrorCode::kNotFound, "id", "room " + std::to_string(c.id()));
                       nlohmann::json snapshot = nullptr;
-                      for (const auto& room : ctx.pipeline.board()["rooms"])
+                      // Named: a range-for over board()["rooms"] would iterate a destroyed temporary.
+                      const nlohmann::json board = ctx.pipeline.board();
+                      for (const auto& room : board["rooms"])
                         if (room["id"] == c.id()) snapshot = room;
                       Stream(c.res, ctx.hub.subscribe("room/" + std::to_string(c.id())), snapshot.dump());
                     }});

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "server/analysis/engine_analyzer.h"
+#include "server/api/static_files.h"
 #include "server/io/cohort_json.h"
 #include "server/io/procedure_model_io.h"
 
@@ -45,6 +46,7 @@ Service::Service(config::ServiceConfig config, ServiceParts parts)
   RouterOptions router_options;
   router_options.max_json_bytes = config_.max_json_bytes;
   router_ = std::make_unique<Router>(ApiRoutes(*context_), *auth_, *store_, metrics_, router_options);
+  if (const auto web = FindWebRoot(config_.web_root)) static_files_ = std::make_unique<StaticFiles>(*web);
 
   metrics_.gauge("st_event_stream_clients", "Connected Server-Sent-Event clients.",
                  [this] { return static_cast<double>(hub_.subscribers()); });
@@ -87,6 +89,7 @@ void Service::start() {
   // Small JSON replies must not wait for the peer's delayed ACK (Nagle): that alone costs ~40 ms a reply.
   http_->set_tcp_nodelay(true);
   router_->mount(*http_);
+  if (static_files_) static_files_->mount(*http_);  // after the API: its routes take precedence
   if (address.port == 0) {
     port_ = http_->bind_to_any_port(address.host.c_str());
     if (port_ <= 0) throw std::runtime_error("cannot listen on " + address.host + ":0");

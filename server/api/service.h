@@ -17,6 +17,8 @@
 
 namespace st::server::api {
 
+class StaticFiles;
+
 struct ServiceParts {
   // Nothing: the default analyzer (server/analysis/session_analyzer.h).
   std::unique_ptr<analysis::SessionAnalyzer> analyzer;
@@ -63,6 +65,7 @@ class Service {
   std::unique_ptr<ingest::JobRunner> jobs_;
   std::unique_ptr<ServiceContext> context_;
   std::unique_ptr<Router> router_;
+  std::unique_ptr<StaticFiles> static_files_;  // nothing: no web pages found (FindWebRoot)
   std::unique_ptr<httplib::Server> http_;
   std::thread http_thread_;
   std::mutex workers_mutex_;

@@ -64,6 +64,11 @@ ServiceConfig LoadConfigFile(const std::filesystem::path& file) {
     } else if (key == "http_threads" || key == "sse_queue" || key == "keep_alive_s") {
       if (!v.is_number_integer()) fail("must be an integer");
       (key == "http_threads" ? c.http_threads : key == "sse_queue" ? c.sse_queue : c.keep_alive_s) = v.get<int>();
+    } else if (key == "web_root") {
+      if (!v.is_string()) fail("must be a string");
+      std::filesystem::path f = v.get<std::string>();
+      if (!f.empty() && f.is_relative()) f = file.parent_path() / f;  // relative to the config file
+      c.web_root = f.string();
     } else if (key == "cohorts" || key == "procedure_models") {
       if (!v.is_object()) fail("must be an object of name -> file");
       for (const auto& [name, file_v] : v.items()) {
@@ -73,7 +78,7 @@ ServiceConfig LoadConfigFile(const std::filesystem::path& file) {
         (key == "cohorts" ? c.cohort_files : c.procedure_model_files)[name] = f.string();
       }
     } else {
-      fail("is not a setting (cohorts, procedure_models, db, listen, max_json_bytes, max_upload_bytes, http_threads, sse_queue, keep_alive_s)");
+      fail("is not a setting (cohorts, procedure_models, db, listen, max_json_bytes, max_upload_bytes, http_threads, sse_queue, keep_alive_s, web_root)");
     }
   }
   if (const auto why = c.Check(); !why.empty()) throw std::runtime_error("config file " + file.string() + ": " + why);

@@ -29,6 +29,9 @@ struct ServiceConfig {
   std::map<std::string, std::string> cohort_files;
   // Procedure models by procedure type name (server/io/procedure_model_io.h); others use the built-in.
   std::map<std::string, std::string> procedure_model_files;
+  // Directory of the web pages (web/ of the source tree). Empty: the source tree's web/ for a build run
+  // from its tree, else <executable>/../share/smart-trocar/web; no pages are served when neither exists.
+  std::string web_root;
   std::string Check() const;
 };
 

@@ -92,7 +92,12 @@ BatchOutcome IngestPipeline::ingest(const store::IngestBatch& batch) {
     std::lock_guard lock(live->mutex);
     update = live->analysis->add(samples);
     live->alerts += update.alerts.size();
-    if (!update.empty()) status = live->analysis->status();
+    // A new prediction is news for the board even when no event came with it.
+    nlohmann::json now = live->analysis->status();
+    const auto p = now.find("prediction");
+    const bool predicted = p != now.end() && !p->is_null() && (live->predictions.empty() || *p != live->predictions.back());
+    if (predicted) live->predictions.push_back(*p);
+    if (!update.empty() || predicted) status = std::move(now);
   }
   if (!update.empty()) {
     std::vector<store::Event> events;
@@ -108,9 +113,9 @@ BatchOutcome IngestPipeline::ingest(const store::IngestBatch& batch) {
               {{"t_s", e.t_us * 1e-6}, {"port", e.port}, {"kind", e.kind}, {"code", e.code}, {"detail", e.detail}});
     for (const auto& a : update.alerts)
       publish(live->room_id, batch.session_id, "alert",
-              {{"t_s", a.t_us * 1e-6}, {"port", a.port}, {"rule", a.rule}, {"value", a.value}});
-    publish(live->room_id, batch.session_id, "status", status);
+              {{"t_s", a.t_us * 1e-6}, {"port", a.port}, {"rule", a.rule}, {"value", a.value}, {"detail", a.detail}});
   }
+  if (!status.is_null()) publish(live->room_id, batch.session_id, "status", status);
   return outcome;
 }
 
@@ -142,6 +147,7 @@ nlohmann::json IngestPipeline::live_status(store::Id session_id) {
   std::lock_guard lock(live->mutex);
   auto s = live->analysis->status();
   s["alerts"] = live->alerts;
+  s["predictions"] = live->predictions;
   return s;
 }
 

@@ -35,7 +35,7 @@ class IngestPipeline {
 
   // The coordinator's board: every room with its running session's live status.
   nlohmann::json board();
-  // Live status of a running session, or null.
+  // Live status of a running session with its prediction history ("predictions"), or null.
   nlohmann::json live_status(store::Id session_id);
 
   analysis::SessionInfo info_of(const store::Session& session);
@@ -46,6 +46,8 @@ class IngestPipeline {
     store::Id room_id = 0;
     std::unique_ptr<analysis::LiveAnalysis> analysis;
     std::size_t alerts = 0;
+    // Each new end-of-procedure prediction, in order, for the room page's history (live_status()).
+    std::vector<nlohmann::json> predictions;
   };
   std::shared_ptr<Live> live_of(store::Id session_id);  // null when the session is not running
   std::shared_ptr<Live> start_live(const store::Session& session, bool replay);
