@@ -78,7 +78,7 @@ if (built.status !== 0) {
   console.log(`FAILED: cohort build: ${built.stderr.trim()}`);
   process.exit(1);
 }
-fs.writeFileSync(path.join(dir, 'config.json'), JSON.stringify({ cohorts: { peg_transfer: 'cohort.json' }, http_threads: 32 }));
+fs.writeFileSync(path.join(dir, 'config.json'), JSON.stringify({ cohorts: { peg_transfer: 'cohort.json' } }));
 
 const port = await freePort();
 const base = `http://127.0.0.1:${port}`;
@@ -125,8 +125,8 @@ for (const name of ['OR 1', 'OR 2', 'OR 3', 'OR 4', 'Skills lab']) {
   for (const p of ports) await post(`/rooms/${room.id}/ports`, { name: p, rig: { layout_xy: layout[p] } });
   rooms.push({ ...room, ports });
 }
-// Running procedures at different points: OR 1 in gallbladder dissection, OR 2 early, OR 3 near the end
-// with one too-fast tip; OR 4 and the skills lab are idle.
+// Running procedures at different points: OR 1 running slow (its phases take 1.7 times their usual
+// time), OR 2 early, OR 3 near the end with one too-fast tip; OR 4 and the skills lab are idle.
 const seqs = new Map();
 async function postSamples(session, portName, samples, tok = device) {
   const key = `${session}/${portName}`;
@@ -134,14 +134,15 @@ async function postSamples(session, portName, samples, tok = device) {
   seqs.set(key, seq + 1);
   return post(`/sessions/${session}/samples`, { port: portName, seq, samples }, tok);
 }
-const procedures = [{ room: rooms[0], until_s: 1300 }, { room: rooms[1], until_s: 600 }, { room: rooms[2], until_s: 2250, spike_s: 2000 }];
+const procedures = [{ room: rooms[0], until_s: 2000, pace: 1.7 }, { room: rooms[1], until_s: 600 },
+  { room: rooms[2], until_s: 2250, spike_s: 2000 }];
 for (const p of procedures) {
   const s = await post('/sessions', { kind: 'procedure', room: p.room.id, procedure_type: type.id });
   await post(`/sessions/${s.id}/start`);
   p.session = s.id;
   for (let w = 0; w < p.until_s; w += 60)
     for (const portName of ['P1', 'P2', 'P3']) {
-      const samples = procedureSamples(portName, w, Math.min(w + 60, p.until_s), 5, random);
+      const samples = procedureSamples(portName, w, Math.min(w + 60, p.until_s), 5, random, p.pace);
       if (p.spike_s && portName === 'P2' && p.spike_s >= w && p.spike_s < w + 60)
         for (const x of samples) if (x.tip_mm && x.t_s >= p.spike_s && x.t_s < p.spike_s + 0.6) x.tip_mm[0] += 400 * (x.t_s - p.spike_s) / 0.6;
       await postSamples(s.id, portName, samples);
@@ -290,6 +291,28 @@ await check('a trainee token opens its own page but not another trainee’s', as
   await shot(page, 'trainee-forbidden.png');
   await page.goto(`${base}/board.html`);
   await page.locator('#error-message').waitFor({ timeout: 10000 });
+  await page.context().close();
+});
+
+await check('every page shows the simulated-data banner when the server says its data are a demo', async () => {
+  // The flag is the server's (/healthz "demo"); here the answer is stubbed to check that each page shows it.
+  const page = await newPage({ width: 1400, height: 900 });
+  await page.route('**/healthz', (route) => route.fulfill({ status: 200, contentType: 'application/json', body: JSON.stringify({ status: 'ok', demo: true }) }));
+  for (const [p, tok] of [['board.html', coordinator], [`room.html?id=${rooms[0].id}`, coordinator], [`trainee.html?id=${ana.id}`, instructor], ['login.html', ''], ['index.html', '']]) {
+    await page.goto(`${base}/${p}${tok ? (p.includes('?') ? '&' : '?') + 'token=' + encodeURIComponent(tok) : ''}`);
+    await page.locator('#demo-banner').waitFor({ timeout: 5000 }).catch(() => { throw new Error(`${p}: no banner`); });
+    assert(/SIMULATED/.test(await page.locator('#demo-banner').innerText()), `${p}: banner without the word`);
+    if (p === 'board.html') {
+      await page.waitForFunction((n) => document.querySelectorAll('.room-card .seg').length > 0 &&
+        [...document.querySelectorAll('.room-card:not(.idle)')].every((c) => c.querySelector('.seg')), null, { timeout: 10000 });
+      await shot(page, 'board-demo-banner.png');
+    }
+  }
+  await page.unroute('**/healthz');
+  await page.goto(`${base}/board.html?token=${encodeURIComponent(coordinator)}`);
+  await page.locator('.room-card').first().waitFor({ timeout: 5000 });
+  await sleep(300);
+  assert(!(await page.locator('#demo-banner').count()), 'a banner without the flag');
   await page.context().close();
 });
 

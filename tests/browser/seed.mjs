@@ -39,11 +39,12 @@ const SCHEDULE = {
 
 // Samples of one port between from_s and to_s at hz: the scheduled instrument with a slowly wandering tip
 // (tens of mm/s, well under the 200 mm/s safety limit), or an empty port.
-export function procedureSamples(port, from_s, to_s, hz, random) {
+// pace > 1 stretches the schedule: a procedure running that much slower than usual.
+export function procedureSamples(port, from_s, to_s, hz, random, pace = 1) {
   const out = [];
   const base = { P1: [-60, 40, 1450], P2: [40, 30, 1460], P3: [0, -50, 1440] }[port] || [0, 0, 1450];
   for (let t = from_s; t < to_s; t += 1 / hz) {
-    const slot = SCHEDULE[port].find(([a, b]) => t >= a && t < b);
+    const slot = SCHEDULE[port].find(([a, b]) => t / pace >= a && t / pace < b);
     if (!slot) {
       out.push({ t_s: round(t), instrument: '', confidence: 0.9 });
       continue;

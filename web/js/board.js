@@ -7,6 +7,10 @@ import { PortTimeline, drawStrips, legend } from './timeline.js';
 
 if (requireLogin()) start();
 
+// A room is late when its predicted end passes the procedure type's expected duration by this much,
+// seconds: five minutes is when a coordinator starts moving the next patient's slot.
+const LATE_S = 300;
+
 const state = {
   catalog: new Map(),      // instrument code/name -> {name, type}
   types: new Map(),        // procedure type id -> {name, expected_duration_s}
@@ -18,7 +22,7 @@ async function start() {
   header('Operating rooms', 'board');
   document.getElementById('legend').append(legend(Object.keys(TYPE_STYLE)),
     el('p', { class: 'note', text: 'Ports are drawn as the surgeon faces them. Strips: instrument in each port since the start; ' +
-      'white line now, dashed yellow line the predicted end. Late: predicted end more than 10 min past the procedure’s usual duration.' }));
+      'white line now, dashed yellow line the predicted end. Late: predicted end more than 5 min past the procedure type’s expected duration.' }));
   const main = document.querySelector('main');
   try {
     const [board, instruments, types] = await Promise.all([api('/board'), api('/instruments'), api('/procedure-types')]);
@@ -55,7 +59,7 @@ async function applyBoard(board, main) {
     room.name = r.name;
     room.session = r.session;
     room.status = r.status;
-    if (r.session) await ensureSession(r.session, r.status);
+    if (r.session) ensureSession(r.session, r.status);  // renders the room again when loaded
     render(room);
   }
   grid.setAttribute('aria-label', `${board.rooms.length} rooms`);
@@ -72,11 +76,15 @@ async function ensureSession(id, status) {
     if (info.started_at) s.started_ms = Date.parse(info.started_at);
     for (const e of events.events) s.timeline.add(e);
     s.alerts = events.alerts.slice();
-  } catch { /* the card shows what the board alone says */ }
+  } catch {
+    // The card shows what the board alone says; the next message or snapshot tries again.
+    setTimeout(() => { if (state.sessions.get(id) === s && !s.info) state.sessions.delete(id); }, 2000);
+  }
   if (status) s.timeline.syncCurrent(status.ports, status.t_s || 0);
   s.ready = true;
   for (const [ev, data] of s.pending) apply(s, ev, data);
   s.pending = [];
+  for (const room of state.rooms.values()) if (room.session === id) render(room);
   return s;
 }
 
@@ -136,7 +144,7 @@ function render(room) {
   const startDate = new Date(s.started_ms);
   let late = null;
   if (pred && type && type.expected_duration_s) late = pred.end - type.expected_duration_s;
-  if (late !== null) head.append(el('span', { class: 'badge ' + (late > 600 ? 'late' : 'ontime'), text: late > 600 ? `Late +${minutes(late)}` : 'On time' }));
+  if (late !== null) head.append(el('span', { class: 'badge ' + (late > LATE_S ? 'late' : 'ontime'), text: late > LATE_S ? `Late +${minutes(late)}` : 'On time' }));
   const phaseName = status ? humanize(status.phase) : '–';
   const conf = pred && pred.confidence !== null ? pct(pred.confidence) : null;
   const endText = pred ? clock(new Date(s.started_ms + pred.end * 1000)) : '–';
@@ -167,7 +175,7 @@ function render(room) {
   card.replaceChildren(...[head, el('p', { class: 'procedure', text: `${what} · started ${clock(startDate)}` }), facts, phase,
     el('div', { class: 'ports-row' }, portLayout(room, s), strips), stale, alertList].filter(Boolean));
   card.setAttribute('aria-label', `${room.name}: ${what}, elapsed ${duration(elapsed)}, phase ${phaseName}, predicted end ${endText}` +
-    (late !== null && late > 600 ? `, late by ${minutes(late)}` : '') + `, ${s.alerts.length} alerts`);
+    (late !== null && late > LATE_S ? `, late by ${minutes(late)}` : '') + `, ${s.alerts.length} alerts`);
 }
 
 // The ports as the surgeon faces them: rig.layout_xy ([x, y], surgeon's view, x right, y away from the

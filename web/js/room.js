@@ -206,6 +206,6 @@ function predictionChart() {
     svg.append(el('text', { x: m.l - 6, y: Y(v) + 4, 'text-anchor': 'end', class: 'label', text: duration(v) }));
   }
   svg.append(el('text', { x: (W + m.l) / 2, y: H - 6, 'text-anchor': 'middle', class: 'label',
-    text: `predicted end (time since start, line) and its 80 % range (band), as predicted from ${duration(x0)} to ${duration(x1)}` }));
+    text: `predicted end since start (line), 80 % range (band); predictions made ${duration(x0)}–${duration(x1)}` }));
   return svg;
 }
