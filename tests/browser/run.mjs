@@ -262,6 +262,8 @@ await check('a room page shows the phases against the plan, strips, events, aler
 await check('an instructor signs in with the form and sees a trainee page with metrics and plots', async () => {
   const page = await newPage({ width: 1600, height: 1000 });
   await page.goto(`${base}/login.html?next=${encodeURIComponent('/trainee.html?id=' + ana.id)}`);
+  await page.locator('#token').waitFor();
+  await shot(page, 'login.png');
   await page.fill('#token', instructor);
   await page.click('#login-form button[type=submit]');
   await page.locator('#score-card #skill-level').waitFor({ timeout: 10000 });
@@ -275,6 +277,10 @@ await check('an instructor signs in with the form and sees a trainee page with m
   assert(paths >= 4, `${paths} 2D tip paths, not two views of both ports`);
   assert(await page.locator('#trajectory canvas').count() === 1, 'no 3D view');
   assert(await page.locator('#learning-curve svg circle').count() === 5, 'the learning curve does not have 5 sessions');
+  await page.goto(`${base}/trainee.html`);
+  await page.locator(`a[href="trainee.html?id=${ben.id}"]`).waitFor({ timeout: 5000 });
+  assert(await page.locator(`a[href="trainee.html?id=${ana.id}"]`).count() === 1, 'the instructor’s list lacks a trainee');
+  await shot(page, 'trainee-list.png');
   await page.context().close();
 });
 
