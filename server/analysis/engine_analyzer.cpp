@@ -27,6 +27,15 @@ InstrumentSample WithCatalog(InstrumentSample s, const SessionInfo& info) {
   return s;
 }
 
+// The model's expected phase plan, for the room page's timeline: median and 10-90 % duration of each.
+nlohmann::json PlanJson(const analytics::ProcedureModel& model) {
+  nlohmann::json plan = nlohmann::json::array();
+  for (const auto& p : model.phases)
+    plan.push_back({{"phase", p.name}, {"median_s", p.duration.Median()}, {"p10_s", p.duration.Quantile(0.1)},
+                    {"p90_s", p.duration.Quantile(0.9)}, {"presence", p.presence}});
+  return plan;
+}
+
 void Collect(const analytics::MonitorUpdate& u, LiveUpdate* out, std::optional<analytics::Prediction>* prediction) {
   for (const auto& e : u.events)
     out->events.push_back({e.t_us, e.port, analytics::ToString(e.kind), e.instrument, server::EventToJson(e)});
@@ -64,12 +73,7 @@ class MonitorLive final : public LiveAnalysis {
     s["t_s"] = latest_us_ * 1e-6;
     s["model"] = monitor_.model().name;
     s["in_procedure"] = monitor_.in_procedure();
-    // The model's expected phase plan, for the room page's timeline: median and 10-90 % duration of each.
-    nlohmann::json plan = nlohmann::json::array();
-    for (const auto& p : monitor_.model().phases)
-      plan.push_back({{"phase", p.name}, {"median_s", p.duration.Median()}, {"p10_s", p.duration.Quantile(0.1)},
-                      {"p90_s", p.duration.Quantile(0.9)}, {"presence", p.presence}});
-    s["plan"] = plan;
+    s["plan"] = PlanJson(monitor_.model());
     s["predicted_end_s"] = nullptr;
     if (prediction_) {
       s["prediction"] = server::PredictionToJson(*prediction_);
@@ -160,7 +164,7 @@ SessionAnalysis EngineSessionAnalyzer::finish(const SessionInfo& session, const 
     for (const auto& e : all.events) events.push_back(e.detail);
     for (const auto& a : all.alerts) alerts.push_back(a.detail);
     out.timeline["procedure"] = {{"model", monitor.model().name}, {"events", events}, {"alerts", alerts},
-                                 {"predictions", predictions}};
+                                 {"predictions", predictions}, {"plan", PlanJson(monitor.model())}};
   }
   return out;
 }

@@ -125,7 +125,7 @@ for (const name of ['OR 1', 'OR 2', 'OR 3', 'OR 4', 'Skills lab']) {
   for (const p of ports) await post(`/rooms/${room.id}/ports`, { name: p, rig: { layout_xy: layout[p] } });
   rooms.push({ ...room, ports });
 }
-// Running procedures at different points: OR 1 running slow (its phases take 1.7 times their usual
+// Running procedures at different points: OR 1 running slow (its phases take 2.2 times their usual
 // time), OR 2 early, OR 3 near the end with one too-fast tip; OR 4 and the skills lab are idle.
 const seqs = new Map();
 async function postSamples(session, portName, samples, tok = device) {
@@ -134,7 +134,7 @@ async function postSamples(session, portName, samples, tok = device) {
   seqs.set(key, seq + 1);
   return post(`/sessions/${session}/samples`, { port: portName, seq, samples }, tok);
 }
-const procedures = [{ room: rooms[0], until_s: 2000, pace: 1.7 }, { room: rooms[1], until_s: 600 },
+const procedures = [{ room: rooms[0], until_s: 2300, pace: 2.2 }, { room: rooms[1], until_s: 600 },
   { room: rooms[2], until_s: 2250, spike_s: 2000 }];
 for (const p of procedures) {
   const s = await post('/sessions', { kind: 'procedure', room: p.room.id, procedure_type: type.id });
@@ -190,6 +190,12 @@ await check('the board shows every room, with its phase and predicted end for ru
     assert((await card.locator('.end').innerText()).match(/\d/), `${p.room.name} has no predicted end`);
     assert(await card.locator('.seg').count() > 0, `${p.room.name} has no timeline segment`);
   }
+  // OR 1 runs 2.2 times slower than usual: late, with the overrunning phase as the reason.
+  const slow = board.locator(`.room-card[data-room="${procedures[0].room.id}"]`);
+  await slow.locator('.badge.late').waitFor({ timeout: 5000 });
+  assert(/Late \+\d+ min/.test(await slow.locator('.badge').innerText()), 'OR 1 is not shown late');
+  assert(/overrun|past its usual/i.test(await slow.locator('.why').innerText()), 'OR 1 does not say why it is late');
+  assert(await board.locator(`.room-card[data-room="${procedures[1].room.id}"] .badge.ontime`).count() === 1, 'OR 2 is not on time');
   assert(!board.url().includes('token='), 'the token stayed in the address bar');
   assert(await board.evaluate(() => Object.values(sessionStorage).length === 1), 'the token is not in sessionStorage');
   await sleep(1200);

@@ -171,9 +171,12 @@ function render(room) {
         el('span', { class: 'alert-icon', 'aria-hidden': 'true', text: r.severity === 'safety' ? '⚠' : r.severity === 'anomaly' ? '!' : 'i' }),
         `${r.label}${a.port ? ' · ' + a.port : ''} · ${clock(new Date(s.started_ms + a.t_s * 1000))}`);
     }) : el('li', { class: 'alert none', text: 'No alerts' }));
+  // Why late: the latest anomaly of the course (an overrunning phase, phases out of order, repeated exchanges).
+  const anomaly = late !== null && late > LATE_S ? s.alerts.filter((a) => ruleInfo(a.rule).severity === 'anomaly').pop() : null;
+  const why = anomaly ? el('p', { class: 'why', text: 'Why: ' + alertSentence(anomaly) }) : null;
   const stale = dataAge > 30 ? el('p', { class: 'stale', role: 'status', text: `No data for ${minutes(dataAge)}` }) : null;
   card.replaceChildren(...[head, el('p', { class: 'procedure', text: `${what} · started ${clock(startDate)}` }), facts, phase,
-    el('div', { class: 'ports-row' }, portLayout(room, s), strips), stale, alertList].filter(Boolean));
+    why, el('div', { class: 'ports-row' }, portLayout(room, s), strips), stale, alertList].filter(Boolean));
   card.setAttribute('aria-label', `${room.name}: ${what}, elapsed ${duration(elapsed)}, phase ${phaseName}, predicted end ${endText}` +
     (late !== null && late > LATE_S ? `, late by ${minutes(late)}` : '') + `, ${s.alerts.length} alerts`);
 }
@@ -201,6 +204,14 @@ function portLayout(room, s) {
     svg.append(g);
   });
   return svg;
+}
+
+// An alert's one human sentence (the engine's detail), else its rule's label.
+function alertSentence(a) {
+  const d = a.detail && typeof a.detail === 'object' ? a.detail.detail : a.detail;
+  if (typeof d !== 'string' || !d) return ruleInfo(a.rule).label;
+  // "phase 'CalotTriangleDissection' has run 1719 s" reads across a room as "Calot triangle dissection ... 29 min".
+  return d.replace(/'([A-Za-z_]+)'/g, (_, name) => humanize(name)).replace(/\b(\d{3,}) s\b/g, (_, s) => minutes(Number(s)));
 }
 
 function isLight(hex) {

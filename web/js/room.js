@@ -44,6 +44,7 @@ async function load(sessionId) {
   const t = await api(`/sessions/${sessionId}/timeline`).catch(() => null);
   const proc = t && t.timeline && t.timeline.procedure;
   state.predictions = (t && t.status && t.status.predictions) || (proc && proc.predictions) || [];
+  if (proc && proc.plan) state.plan = proc.plan;
   if (t && t.status) { state.status = t.status; absorbStatus(t.status); }
 }
 
@@ -109,7 +110,7 @@ function render() {
   const phases = el('section', { class: 'panel', id: 'phase-plan' }, el('h2', { text: 'Phases: observed against the expected plan' }),
     phaseChart(span, elapsed), phaseLegend(), el('p', { class: 'note', text: state.plan
       ? 'Expected: the model’s median duration of each phase laid end to end from the start; the whiskers span its 10–90 % range.'
-      : 'The model’s plan is shown while the session runs.' }));
+      : 'The model’s plan comes with the live status or the final analysis; this session has neither yet.' }));
   const strips = el('section', { class: 'panel', id: 'port-strips' }, el('h2', { text: 'Instruments per port' }),
     drawStrips(state.timeline, state.ports, elapsed, span, { axis: true, rowHeight: 28, marker_s: p ? p.predicted_end_t_s : null }),
     legend(Object.keys(TYPE_STYLE)));
