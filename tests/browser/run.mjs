@@ -155,6 +155,7 @@ const anaToken = await token('trainee', ana.id);
 const lab = rooms[4];
 for (const [trainee, skill] of [[ana, 0.15], [ana, 0.3], [ana, 0.45], [ana, 0.6], [ana, 0.75], [ben, 0.4]]) {
   const s = await post('/sessions', { kind: 'training', room: lab.id, task: 'peg_transfer', trainee: trainee.id }, instructor);
+  if (trainee === ben) ben.session = s.id;
   await post(`/sessions/${s.id}/start`, {}, instructor);
   const samples = pegTransfer(skill, random);
   for (const portName of Object.keys(samples)) await postSamples(s.id, portName, samples[portName]);
@@ -300,6 +301,10 @@ await check('a trainee token opens its own page but not another trainee’s', as
   const text = await page.locator('#error-message').innerText();
   assert(/only your own/.test(text), `message was: ${text}`);
   assert(!(await page.locator('#trainee-head').count()), 'the other trainee’s page rendered');
+  // Nor another trainee's session through its own page's address.
+  await page.goto(`${base}/trainee.html?id=${ana.id}&session=${ben.session}`);
+  await page.locator('#error-message').waitFor({ timeout: 10000 });
+  assert(!(await page.locator('#score-card').count()), 'the other trainee’s score card rendered');
   await shot(page, 'trainee-forbidden.png');
   await page.goto(`${base}/board.html`);
   await page.locator('#error-message').waitFor({ timeout: 10000 });

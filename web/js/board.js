@@ -2,7 +2,7 @@
 // stream (a snapshot, then "event", "alert", "status" and "session" messages naming room and session).
 import { api, follow, requireLogin } from './api.js';
 import { el, header, setLiveState, checkDemo, showDemoBanner, showError, humanize, duration, clock, minutes,
-  pct, ruleInfo, typeStyle, TYPE_STYLE } from './ui.js';
+  pct, ruleInfo, typeStyle, TYPE_STYLE, alertSentence } from './ui.js';
 import { PortTimeline, drawStrips, legend } from './timeline.js';
 
 if (requireLogin()) start();
@@ -204,14 +204,6 @@ function portLayout(room, s) {
     svg.append(g);
   });
   return svg;
-}
-
-// An alert's one human sentence (the engine's detail), else its rule's label.
-function alertSentence(a) {
-  const d = a.detail && typeof a.detail === 'object' ? a.detail.detail : a.detail;
-  if (typeof d !== 'string' || !d) return ruleInfo(a.rule).label;
-  // "phase 'CalotTriangleDissection' has run 1719 s" reads across a room as "Calot triangle dissection ... 29 min".
-  return d.replace(/'([A-Za-z_]+)'/g, (_, name) => humanize(name)).replace(/\b(\d{3,}) s\b/g, (_, s) => minutes(Number(s)));
 }
 
 function isLight(hex) {

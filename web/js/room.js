@@ -2,7 +2,7 @@
 // ports' instrument strips, every event, the alert history and how the predicted end moved. Live from
 // the room's event stream; a room with nothing running shows its latest session.
 import { api, follow, requireLogin } from './api.js';
-import { el, header, setLiveState, checkDemo, showError, humanize, duration, clock, minutes, pct, ruleInfo, TYPE_STYLE } from './ui.js';
+import { el, header, setLiveState, checkDemo, showError, humanize, duration, clock, minutes, pct, ruleInfo, TYPE_STYLE, alertSentence } from './ui.js';
 import { PortTimeline, drawStrips, legend, niceStep } from './timeline.js';
 
 const PHASE_COLOURS = ['#0072B2', '#E69F00', '#009E73', '#CC79A7', '#56B4E9', '#D55E00', '#F0E442'];
@@ -118,8 +118,7 @@ function render() {
   const alerts = el('section', { class: 'panel', id: 'alert-history' }, el('h2', { text: `Alerts (${state.alerts.length})` }),
     table(['Time', 'Port', 'Alert', 'Detail'], state.alerts.slice().reverse().map((a) => {
       const r = ruleInfo(a.rule);
-      const d = a.detail && typeof a.detail === 'object' ? a.detail.detail || '' : a.detail || '';
-      return [duration(a.t_s), a.port || '–', el('span', { class: 'alert ' + r.severity, text: r.label }), typeof d === 'string' ? d : JSON.stringify(d)];
+      return [duration(a.t_s), a.port || '–', el('span', { class: 'alert ' + r.severity, text: r.label }), alertSentence(a)];
     })));
   const events = el('section', { class: 'panel', id: 'event-list' }, el('h2', { text: `Events (${state.events.length})` }),
     table(['Time', 'Port', 'Event', 'Instrument'], state.events.slice().reverse().map((e) => [duration(e.t_s), e.port || '–',

@@ -51,6 +51,14 @@ export function ruleInfo(rule) {
   return r ? { label: r[0], severity: r[1] } : { label: humanize(rule), severity: 'anomaly' };
 }
 
+// An alert's one human sentence (the engine's detail), else its rule's label.
+export function alertSentence(a) {
+  const d = a.detail && typeof a.detail === 'object' ? a.detail.detail : a.detail;
+  if (typeof d !== 'string' || !d) return ruleInfo(a.rule).label;
+  // "phase 'CalotTriangleDissection' has run 1719 s" reads across a room as "Calot triangle dissection ... 29 min".
+  return d.replace(/'([A-Za-z_]+)'/g, (_, name) => humanize(name)).replace(/\b(\d{3,}) s\b/g, (_, s) => minutes(Number(s)));
+}
+
 // "CalotTriangleDissection" -> "Calot triangle dissection", "clip_applier" -> "Clip applier".
 export function humanize(name) {
   if (!name) return '';
