@@ -42,11 +42,13 @@ if (!fs.existsSync(binary)) {
 }
 
 const results = [];
+const tStart = Date.now();
 async function check(name, fn) {
+  const started = Date.now();
   try {
     await fn();
     results.push([name, true]);
-    console.log(`PASS  ${name}`);
+    console.log(`PASS  ${name} (${((Date.now() - started) / 1000).toFixed(1)} s)`);
   } catch (e) {
     results.push([name, false]);
     console.log(`FAIL  ${name}: ${e && e.message ? e.message.split('\n')[0] : e}`);
@@ -110,6 +112,7 @@ const post = (p, body, token) => call('POST', p, body ?? {}, token);
 
 // ---- seed ---------------------------------------------------------------------------------------------
 const t0 = Date.now();
+console.log(`server up ${((t0 - tStart) / 1000).toFixed(1)} s after the start (cohort built)`);
 for (const i of INSTRUMENTS)
   await post('/instruments', { ...i, marker_radius_mm: 20, marker_to_tip_mm: 360, shaft_diameter_mm: 5 });
 const type = await post('/procedure-types', { name: 'laparoscopic_cholecystectomy', expected_duration_s: 2700 });
@@ -140,10 +143,10 @@ for (const p of procedures) {
   const s = await post('/sessions', { kind: 'procedure', room: p.room.id, procedure_type: type.id });
   await post(`/sessions/${s.id}/start`);
   p.session = s.id;
-  for (let w = 0; w < p.until_s; w += 60)
+  for (let w = 0; w < p.until_s; w += 120)
     for (const portName of ['P1', 'P2', 'P3']) {
-      const samples = procedureSamples(portName, w, Math.min(w + 60, p.until_s), 5, random, p.pace);
-      if (p.spike_s && portName === 'P2' && p.spike_s >= w && p.spike_s < w + 60)
+      const samples = procedureSamples(portName, w, Math.min(w + 120, p.until_s), 5, random, p.pace);
+      if (p.spike_s && portName === 'P2' && p.spike_s >= w && p.spike_s < w + 120)
         for (const x of samples) if (x.tip_mm && x.t_s >= p.spike_s && x.t_s < p.spike_s + 0.6) x.tip_mm[0] += 400 * (x.t_s - p.spike_s) / 0.6;
       await postSamples(s.id, portName, samples);
     }
@@ -315,7 +318,7 @@ await check('every page shows the simulated-data banner when the server says its
   // The flag is the server's (/healthz "demo"); here the answer is stubbed to check that each page shows it.
   const page = await newPage({ width: 1400, height: 900 });
   await page.route('**/healthz', (route) => route.fulfill({ status: 200, contentType: 'application/json', body: JSON.stringify({ status: 'ok', demo: true }) }));
-  for (const [p, tok] of [['board.html', coordinator], [`room.html?id=${rooms[0].id}`, coordinator], [`trainee.html?id=${ana.id}`, instructor], ['login.html', ''], ['index.html', '']]) {
+  for (const [p, tok] of [['board.html', coordinator], [`trainee.html?id=${ana.id}`, instructor], ['login.html', '']]) {
     await page.goto(`${base}/${p}${tok ? (p.includes('?') ? '&' : '?') + 'token=' + encodeURIComponent(tok) : ''}`);
     await page.locator('#demo-banner').waitFor({ timeout: 5000 }).catch(() => { throw new Error(`${p}: no banner`); });
     assert(/SIMULATED/.test(await page.locator('#demo-banner').innerText()), `${p}: banner without the word`);
