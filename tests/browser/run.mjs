@@ -143,10 +143,12 @@ for (const p of procedures) {
   const s = await post('/sessions', { kind: 'procedure', room: p.room.id, procedure_type: type.id });
   await post(`/sessions/${s.id}/start`);
   p.session = s.id;
-  for (let w = 0; w < p.until_s; w += 120)
+  // A minute per batch, the ports in turn: devices post about every second, so the live analysis must
+  // not see one port run minutes ahead of the others (it would judge phases on stale instruments).
+  for (let w = 0; w < p.until_s; w += 60)
     for (const portName of ['P1', 'P2', 'P3']) {
-      const samples = procedureSamples(portName, w, Math.min(w + 120, p.until_s), 5, random, p.pace);
-      if (p.spike_s && portName === 'P2' && p.spike_s >= w && p.spike_s < w + 120)
+      const samples = procedureSamples(portName, w, Math.min(w + 60, p.until_s), 5, random, p.pace);
+      if (p.spike_s && portName === 'P2' && p.spike_s >= w && p.spike_s < w + 60)
         for (const x of samples) if (x.tip_mm && x.t_s >= p.spike_s && x.t_s < p.spike_s + 0.6) x.tip_mm[0] += 400 * (x.t_s - p.spike_s) / 0.6;
       await postSamples(s.id, portName, samples);
     }
