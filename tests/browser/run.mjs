@@ -289,6 +289,22 @@ await check('an instructor signs in with the form and sees a trainee page with m
   assert(paths >= 4, `${paths} 2D tip paths, not two views of both ports`);
   assert(await page.locator('#trajectory canvas').count() === 1, 'no 3D view');
   assert(await page.locator('#learning-curve svg circle').count() === 5, 'the learning curve does not have 5 sessions');
+  // The report links save the server's reports (h-report's route) as the files it names.
+  for (const format of ['html', 'csv']) {
+    const [download] = await Promise.all([page.waitForEvent('download', { timeout: 10000 }),
+      page.locator(`#session-list tr.selected a[data-format="${format}"]`).click()]);
+    const file = path.join(dir, 'report.' + format);
+    await download.saveAs(file);
+    const text = fs.readFileSync(file, 'utf8');
+    assert(download.suggestedFilename().endsWith('.' + format), `report saved as ${download.suggestedFilename()}`);
+    assert(format === 'html' ? /<html/i.test(text) : text.split('\n').length > 10, `the ${format} report is empty`);
+    if (format === 'html') {
+      const report = await page.context().newPage();
+      await report.goto('file://' + file);
+      await shot(report, 'report-html.png', true);
+      await report.close();
+    }
+  }
   await page.goto(`${base}/trainee.html`);
   await page.locator(`a[href="trainee.html?id=${ben.id}"]`).waitFor({ timeout: 5000 });
   assert(await page.locator(`a[href="trainee.html?id=${ana.id}"]`).count() === 1, 'the instructor’s list lacks a trainee');

@@ -86,13 +86,15 @@ async function traineePage(id) {
 }
 
 function reportLinks(session) {
-  // The reports are the server's (GET /sessions/{id}/report); the token goes in the header, so a link
-  // fetches the report and opens it as a download.
+  // The reports are the server's (GET /sessions/{id}/report?format=); the token goes in the header, so a
+  // link fetches the report and saves it as the file the server names. Saved rather than opened here: a
+  // document made from this page would inherit its script and style policy, which the report's own
+  // styling does not follow.
   return el('span', { class: 'reports' }, ['html', 'pdf', 'csv'].map((f, i) => [i ? ' · ' : '',
-    el('a', { href: `/api/v1/sessions/${session}/report?format=${f}`, 'data-format': f, onclick: (e) => openReport(e, session, f), text: f.toUpperCase() })]));
+    el('a', { href: `/api/v1/sessions/${session}/report?format=${f}`, 'data-format': f, onclick: (e) => saveReport(e, session, f), text: f.toUpperCase() })]));
 }
 
-async function openReport(e, session, format) {
+async function saveReport(e, session, format) {
   e.preventDefault();
   const res = await fetch(`/api/v1/sessions/${session}/report?format=${format}`, { headers: { Authorization: 'Bearer ' + token() } });
   if (!res.ok) {
@@ -100,11 +102,12 @@ async function openReport(e, session, format) {
     alertBox(`The ${format.toUpperCase()} report is not available: ${(body && body.error && body.error.message) || res.status}`);
     return;
   }
-  const blob = await res.blob();
-  const url = URL.createObjectURL(blob);
-  const viewable = format === 'html' || format === 'pdf';
-  const a = el('a', { href: url, download: viewable ? null : `session-${session}.${format}`, target: viewable ? '_blank' : null });
-  document.body.append(a); a.click(); a.remove();
+  const named = /filename="([^"]+)"/.exec(res.headers.get('Content-Disposition') || '');
+  const url = URL.createObjectURL(await res.blob());
+  const a = el('a', { href: url, download: named ? named[1] : `session-${session}.${format}` });
+  document.body.append(a);
+  a.click();
+  a.remove();
   setTimeout(() => URL.revokeObjectURL(url), 60000);
 }
 
