@@ -79,6 +79,11 @@ ServiceConfig LoadConfigFile(const std::filesystem::path& file) {
                    : key == "auth_window_s"     ? c.auth_window_s
                                                 : c.auth_lockout_s;
       field = v.get<int>();
+    } else if (key == "web_root") {
+      if (!v.is_string()) fail("must be a string");
+      std::filesystem::path f = v.get<std::string>();
+      if (!f.empty() && f.is_relative()) f = file.parent_path() / f;  // relative to the config file
+      c.web_root = f.string();
     } else if (key == "tls_cert" || key == "tls_key") {
       if (!v.is_string() || v.get<std::string>().empty()) fail("must be a file path");
       std::filesystem::path f = v.get<std::string>();
@@ -94,7 +99,7 @@ ServiceConfig LoadConfigFile(const std::filesystem::path& file) {
       }
     } else {
       fail("is not a setting (cohorts, procedure_models, db, listen, max_json_bytes, max_upload_bytes, http_threads, sse_queue, "
-           "keep_alive_s, tls_cert, tls_key, auth_max_failures, auth_window_s, auth_lockout_s)");
+           "keep_alive_s, web_root, tls_cert, tls_key, auth_max_failures, auth_window_s, auth_lockout_s)");
     }
   }
   if (const auto why = c.Check(); !why.empty()) throw std::runtime_error("config file " + file.string() + ": " + why);
