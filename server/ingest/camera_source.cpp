@@ -15,7 +15,11 @@ class VideoSource final : public FrameSource {
  public:
   VideoSource(const std::string& spec, double fallback_fps) {
     live_ = spec.rfind("device:", 0) == 0 || spec.find("://") != std::string::npos;
-    const bool opened = spec.rfind("device:", 0) == 0 ? capture_.open(std::stoi(spec.substr(7))) : capture_.open(spec);
+    // Files (uploads are outside input) go to the FFmpeg backend only: left to choose, OpenCV tries
+    // GStreamer first, whose pipeline on a garbage upload is where a crash of the job thread was seen.
+    const bool opened = spec.rfind("device:", 0) == 0 ? capture_.open(std::stoi(spec.substr(7)))
+                        : live_                       ? capture_.open(spec)
+                                                      : capture_.open(spec, cv::CAP_FFMPEG);
     if (!opened || !capture_.isOpened()) throw std::invalid_argument("cannot open video source '" + spec + "'");
     fps_ = capture_.get(cv::CAP_PROP_FPS);
     if (!(fps_ > 0 && fps_ < 1000)) fps_ = fallback_fps;
