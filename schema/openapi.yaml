@@ -490,11 +490,16 @@
     "type": "object",
     "required": [
      "rooms",
-     "at"
+     "at",
+     "demo"
     ],
     "properties": {
      "at": {
       "type": "string"
+     },
+     "demo": {
+      "type": "boolean",
+      "description": "true when the rooms are simulated (serve --demo)"
      },
      "rooms": {
       "type": "array",
@@ -650,11 +655,16 @@
         "schema": {
          "type": "object",
          "required": [
-          "status"
+          "status",
+          "demo"
          ],
          "properties": {
           "status": {
            "type": "string"
+          },
+          "demo": {
+           "type": "boolean",
+           "description": "true when the data are simulated (serve --demo)"
           }
          }
         }

@@ -26,6 +26,7 @@ struct ServiceContext {
   Metrics& metrics;
   ingest::JobRunner* jobs = nullptr;  // nothing: POST /jobs answers that uploads are not configured
   std::function<bool()> shutting_down = [] { return false; };
+  bool demo = false;  // the data are simulated (ServiceConfig::demo)
 };
 
 void AddCatalogRoutes(std::vector<Route>& routes, ServiceContext& ctx);

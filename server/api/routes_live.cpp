@@ -34,20 +34,27 @@ void Stream(httplib::Response& res, std::shared_ptr<Subscription> sub, std::stri
   });
 }
 
+// The board with the flag that says whether its rooms are simulated.
+nlohmann::json Board(ServiceContext& ctx) {
+  nlohmann::json board = ctx.pipeline.board();
+  board["demo"] = ctx.demo;
+  return board;
+}
+
 }  // namespace
 
 void AddLiveRoutes(std::vector<Route>& routes, ServiceContext& ctx) {
   routes.push_back({"GET", "/healthz", std::nullopt, [&ctx](Call& c) {
                       const bool down = ctx.shutting_down();
-                      c.reply(down ? 503 : 200, {{"status", down ? "stopping" : "ok"}});
+                      c.reply(down ? 503 : 200, {{"status", down ? "stopping" : "ok"}, {"demo", ctx.demo}});
                     }});
   routes.push_back({"GET", "/metrics", std::nullopt, [&ctx](Call& c) {
                       c.res.status = 200;
                       c.res.set_content(ctx.metrics.exposition(), "text/plain; version=0.0.4");
                     }});
-  routes.push_back({"GET", "/api/v1/board", kBoardReaders, [&ctx](Call& c) { c.reply(200, ctx.pipeline.board()); }});
+  routes.push_back({"GET", "/api/v1/board", kBoardReaders, [&ctx](Call& c) { c.reply(200, Board(ctx)); }});
   routes.push_back({"GET", "/api/v1/board/events", kBoardReaders, [&ctx](Call& c) {
-                      Stream(c.res, ctx.hub.subscribe("board"), ctx.pipeline.board().dump());
+                      Stream(c.res, ctx.hub.subscribe("board"), Board(ctx).dump());
                     }});
   routes.push_back({"GET", "/api/v1/rooms/{id}/events", kRoomWatchers, [&ctx](Call& c) {
                       if (!ctx.store.get_room(c.id()))

@@ -41,7 +41,7 @@ Service::Service(config::ServiceConfig config, ServiceParts parts)
                                  : std::filesystem::absolute(config_.db_path).parent_path() / "uploads";
   jobs_ = std::make_unique<ingest::JobRunner>(*store_, *pipeline_, parts.frame_processors, upload_dir);
   context_ = std::unique_ptr<ServiceContext>(new ServiceContext{*store_, *pipeline_, *auth_, hub_, metrics_, jobs_.get(),
-                                                                [this] { return stopping_.load(); }});
+                                                                [this] { return stopping_.load(); }, config_.demo});
   RouterOptions router_options;
   router_options.max_json_bytes = config_.max_json_bytes;
   router_ = std::make_unique<Router>(ApiRoutes(*context_), *auth_, *store_, metrics_, router_options);
@@ -106,6 +106,13 @@ void Service::attach_camera(store::Id session_id, const std::string& port, std::
       [pipeline](store::IngestBatch b) { pipeline->ingest(b); }, options);
   worker->start();
   std::lock_guard lock(workers_mutex_);
+  // Workers whose finite source ended have committed everything: release them (threads joined, processor
+  // freed), so that a service running camera sessions one after another keeps only the live ones.
+  std::erase_if(workers_, [](const auto& w) {
+    if (!w->stats().finished) return false;
+    w->wait();
+    return true;
+  });
   workers_.push_back(std::move(worker));
 }
 

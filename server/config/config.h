@@ -29,6 +29,8 @@ struct ServiceConfig {
   std::map<std::string, std::string> cohort_files;
   // Procedure models by procedure type name (server/io/procedure_model_io.h); others use the built-in.
   std::map<std::string, std::string> procedure_model_files;
+  // The data are simulated (`serve --demo`): /healthz and the board say so, so that every page can.
+  bool demo = false;
   std::string Check() const;
 };
 

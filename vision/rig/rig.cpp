@@ -33,8 +33,10 @@ PinholeCamera StandardTrocarCamera() {
 }
 
 Rig LoadRig(const std::filesystem::path& path) {
-  const std::string text = ReadTextFile(path, "rig");
-  const std::string who = "rig " + path.string();
+  return RigFromJson(ReadTextFile(path, "rig"), path.parent_path(), "rig " + path.string());
+}
+
+Rig RigFromJson(const std::string& text, const std::filesystem::path& camera_dir, const std::string& who) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -66,7 +68,7 @@ Rig LoadRig(const std::filesystem::path& path) {
     throw std::invalid_argument(who + ": " + e.what());
   }
   std::filesystem::path camera_path = rig.camera_file;
-  if (camera_path.is_relative()) camera_path = path.parent_path() / camera_path;
+  if (camera_path.is_relative()) camera_path = camera_dir / camera_path;
   rig.camera = LoadCamera(camera_path);
   return rig;
 }
