@@ -300,7 +300,8 @@ void Demo::run_session(store::Id session_id, store::Id room_id, const std::map<s
     pacing.noise_seed = pacing.noise_seed * 31 + static_cast<std::uint64_t>(session_id);
     ingest::CameraWorkerOptions worker;
     worker.queue_capacity = 2;
-    worker.frames_per_batch = pacing.wall_fps >= 6 ? 3 : 1;  // a commit at least every half second
+    // About one durable commit per camera per second: fsyncs, not pixels, would limit fifteen cameras.
+    worker.frames_per_batch = static_cast<std::size_t>(std::clamp(std::lround(pacing.wall_fps), 1L, 10L));
     service_.attach_camera(session_id, port, std::make_unique<RenderedPortSource>(world_, script, pacing, stop_, costs),
                            std::make_unique<TimedProcessor>(processors_(port, row->rig_json), costs), worker);
     cameras.push_back(costs);
@@ -415,13 +416,16 @@ void Demo::run_station(int station, store::Id room_id) {
 void Demo::monitor() {
   const double window_s = 10.0;
   auto last = Clock::now();
+  std::int64_t last_ns = SteadyNs();
   double last_cpu = ProcessCpuS();
   std::map<const FrameCosts*, std::array<std::int64_t, 3>> seen;  // frames, render ns, track ns counted so far
   int windows = 0;
   while (!stop_->load()) {
     pause(window_s);
     const auto now = Clock::now();
+    const std::int64_t now_ns = SteadyNs();
     const double dt = std::chrono::duration<double>(now - last).count();
+    double camera_s = 0;  // seconds cameras were running during the window
     const double cpu = ProcessCpuS();
     std::int64_t frames = 0, render_ns = 0, track_ns = 0;
     int active = 0;
@@ -435,6 +439,8 @@ void Demo::monitor() {
         track_ns += t - s[2];
         s = {f, r, t};
         active += !c->ended.load();
+        const std::int64_t from = std::max(last_ns, c->started_ns.load()), to = c->ended.load() ? c->ended_ns.load() : now_ns;
+        camera_s += static_cast<double>(std::max<std::int64_t>(0, to - from)) * 1e-9;
       }
       // Ended cameras have been counted in full: forget them.
       std::vector<std::shared_ptr<FrameCosts>> running;
@@ -446,7 +452,7 @@ void Demo::monitor() {
     }
     const double vision_cores = static_cast<double>(render_ns + track_ns) * 1e-9 / dt;
     const double process_cores = (cpu - last_cpu) / dt;
-    const double achieved = active > 0 ? static_cast<double>(frames) / dt / active : 0.0;
+    const double achieved = camera_s > 0 ? static_cast<double>(frames) / camera_s : 0.0;
     {
       std::lock_guard lock(budget_->mutex);
       budget_->achieved_fps = achieved;
@@ -469,6 +475,7 @@ void Demo::monitor() {
                 << " cores, the whole process " << process_cores << " cores\n";
     }
     last = now;
+    last_ns = now_ns;
     last_cpu = cpu;
   }
 }

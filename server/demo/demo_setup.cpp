@@ -16,8 +16,7 @@ std::filesystem::path DemoVisionFolder(const std::string& db_path) {
 
 DemoAssets PrepareDemoAssets(const std::filesystem::path& folder, std::uint64_t seed) {
   DemoAssets assets;
-  auto world = std::make_shared<DemoWorld>(seed);
-  world->WriteFiles(folder);
+  auto world = std::make_shared<DemoWorld>(folder, seed);
   vision_bridge::VisionBridgeOptions options;
   options.folder = folder;
   assets.bridge = std::make_shared<vision_bridge::VisionBridge>(options);

@@ -46,21 +46,25 @@ vision::InstrumentCatalog DemoInstrumentCatalog() {
   return c;
 }
 
-DemoWorld::DemoWorld(std::uint64_t seed)
+// The poster at the printable 4 px/mm of the standard conditions: at 2 px/mm the corners the trackers
+// refine lose accuracy (position p95 4.3 mm instead of 1.7 mm in the demo's test).
+DemoWorld::DemoWorld(const std::filesystem::path& folder, std::uint64_t seed)
     : map_(vision::DesignPoster(vision::PosterDesignOptions{})),
-      art_(vision::RenderPosterArt(map_)),
       camera_(vision::StandardTrocarCamera()),
       trocar_from_camera_(vision::DefaultTrocarFromCamera()),
       catalog_(DemoInstrumentCatalog()) {
+  // The art is only needed to write it and to build the scene's texture pyramid; it is not kept.
+  const cv::Mat art = vision::RenderPosterArt(map_);
+  WriteFiles(folder, art);
   vision::CeilingClutterOptions clutter;
   clutter.seed = seed;
-  renderer_ = std::make_unique<vision::TrocarRenderer>(camera_, std::make_shared<vision::CeilingScene>(map_, art_, clutter));
+  renderer_ = std::make_unique<vision::TrocarRenderer>(camera_, std::make_shared<vision::CeilingScene>(map_, art, clutter));
 }
 
-void DemoWorld::WriteFiles(const std::filesystem::path& folder) const {
+void DemoWorld::WriteFiles(const std::filesystem::path& folder, const cv::Mat& art) const {
   std::filesystem::create_directories(folder);
   vision::SavePosterMap(map_, folder / "poster.json");
-  if (!cv::imwrite((folder / map_.png).string(), art_)) throw std::runtime_error("cannot write " + (folder / map_.png).string());
+  if (!cv::imwrite((folder / map_.png).string(), art)) throw std::runtime_error("cannot write " + (folder / map_.png).string());
   vision::SaveCamera(camera_, folder / "camera.yaml");
   nlohmann::json j;
   j["instruments"] = nlohmann::json::array();

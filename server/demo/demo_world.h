@@ -19,10 +19,10 @@ namespace st::server::demo {
 
 class DemoWorld {
  public:
-  explicit DemoWorld(std::uint64_t seed = 1);
+  // Writes poster.json, the poster PNG, camera.yaml and instruments.json into folder (created). seed: the
+  // ceiling's clutter.
+  explicit DemoWorld(const std::filesystem::path& folder, std::uint64_t seed = 1);
 
-  // Writes poster.json, the poster PNG, camera.yaml and instruments.json into folder (created).
-  void WriteFiles(const std::filesystem::path& folder) const;
   // rig.json of a port, as stored in the port's row: the standard camera on the default mount.
   std::string RigJson(const std::string& port) const;
   // The catalog into the store (upsert by code), so that the API and the analysis name the instruments.
@@ -37,8 +37,8 @@ class DemoWorld {
   const vision::TrocarRenderer& renderer() const { return *renderer_; }
 
  private:
+  void WriteFiles(const std::filesystem::path& folder, const cv::Mat& art) const;
   vision::PosterMap map_;
-  cv::Mat art_;
   vision::PinholeCamera camera_;
   Eigen::Isometry3d trocar_from_camera_;
   vision::InstrumentCatalog catalog_;

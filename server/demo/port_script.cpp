@@ -100,22 +100,20 @@ PortState ProcedurePortScript::at(std::int64_t t_us) const {
   for (const auto& w : still_)
     if (w.from_us <= t_us && t_us < w.to_us) motion_us = w.from_us;
   const double t_s = static_cast<double>(motion_us) * 1e-6;
-  if (!active) {
-    PortState empty;
-    empty.room_from_trocar = TrocarTowards(place_.pivot_in_room, place_.work_in_room);
-    return empty;
-  }
-  const vision::CatalogInstrument& entry = FindInstrument(catalog_, active->code);
-  // Amplitude of the tip's wander by the instrument's job, mm.
-  const double amplitude = entry.type == "grasper" || entry.type == "retractor" ? 6.0
-                           : entry.type == "hook" || entry.type == "bipolar" ? 18.0
-                                                                              : 12.0;
-  const std::uint64_t s = seed_ + static_cast<std::uint64_t>(active->start_us / 1000000);
+  // One continuous motion per port: the trocar does not jump when an instrument goes in or out. The
+  // retractor port (P4 holds the liver up) barely moves; the others wander ~10 mm at the tip.
+  const std::uint64_t s = seed_ + 977 * static_cast<std::uint64_t>(place_.port.empty() ? 0 : place_.port.back());
+  const double amplitude = place_.port == "P4" ? 5.0 : 10.0;
   const Eigen::Vector3d tip = place_.work_in_room + amplitude * Eigen::Vector3d(Wave(s, 0, t_s, 23.0) + 0.4 * Wave(s, 1, t_s, 7.0),
                                                                                 Wave(s, 2, t_s, 31.0) + 0.4 * Wave(s, 3, t_s, 9.0),
                                                                                 0.8 * Wave(s, 4, t_s, 17.0));
-  return Place(place_.pivot_in_room, tip, StateOf(entry), active->code, 0.01 * Wave(s, 5, t_s, 13.0), 0.01 * Wave(s, 6, t_s, 11.0),
-               0.6 * Wave(s, 7, t_s, 29.0));
+  if (!active) {
+    PortState empty;
+    empty.room_from_trocar = TrocarTowards(place_.pivot_in_room, tip);
+    return empty;
+  }
+  return Place(place_.pivot_in_room, tip, StateOf(FindInstrument(catalog_, active->code)), active->code, 0.01 * Wave(s, 5, t_s, 13.0),
+               0.01 * Wave(s, 6, t_s, 11.0), 0.6 * Wave(s, 7, t_s, 29.0));
 }
 
 Eigen::Vector3d TipPath::at(std::int64_t t_us) const {

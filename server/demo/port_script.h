@@ -50,9 +50,10 @@ struct PortPlace {
 // (umbilical), P4 (epigastric, liver retractor), placed within 150 mm of the poster's centre.
 std::vector<PortPlace> OperatingRoomPorts(int count);
 
-// One port of a simulated cholecystectomy: the simulator's intervals of this port, each instrument's tip
-// moving about the port's work point at an amplitude that suits its type (a retracting grasper barely
-// moves, a hook dissects), and windows during which it holds perfectly still.
+// One port of a simulated cholecystectomy: the simulator's intervals of this port say which instrument is
+// in it; the trocar follows one continuous motion (the tip wandering ~10 mm about the port's work point,
+// the liver retractor's port P4 half that), so nothing jumps when instruments are exchanged; still
+// windows freeze that motion (a retractor holding the liver without moving).
 class ProcedurePortScript final : public PortScript {
  public:
   struct StillWindow {

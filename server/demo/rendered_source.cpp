@@ -13,6 +13,10 @@ std::string SourcePacing::Check() const {
   return "";
 }
 
+std::int64_t SteadyNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 std::int64_t ThreadCpuNs() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
@@ -26,6 +30,7 @@ RenderedPortSource::RenderedPortSource(std::shared_ptr<const DemoWorld> world, s
       start_(std::chrono::steady_clock::now()) {
   if (!world_ || !script_ || !stop_ || !costs_) throw std::invalid_argument("RenderedPortSource needs a world, script, stop flag and costs");
   if (const auto why = pacing_.Check(); !why.empty()) throw std::invalid_argument("SourcePacing: " + why);
+  costs_->started_ns = SteadyNs();
 }
 
 vision::TrocarFrameSpec RenderedPortSource::Spec(const DemoWorld& world, const PortState& state, std::uint64_t noise_seed) {
@@ -46,6 +51,7 @@ std::optional<ingest::Frame> RenderedPortSource::next() {
   const auto tick = start_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(index_ / pacing_.wall_fps));
   // Sleep in short steps so that a stopping demo is not kept waiting by a slow frame rate.
   const auto end = [this]() -> std::optional<ingest::Frame> {
+    costs_->ended_ns = SteadyNs();
     costs_->ended = true;
     return std::nullopt;
   };
@@ -68,6 +74,7 @@ std::optional<ingest::Frame> RenderedPortSource::next() {
     const PortState state = script_->at(t_us);
     frame.image = world_->renderer().Render(Spec(*world_, state, pacing_.noise_seed * 1000003 + static_cast<std::uint64_t>(index_))).image;
   } catch (...) {
+    costs_->ended_ns = SteadyNs();
     costs_->ended = true;  // the worker stops on a throwing source; the demo must not wait for it
     throw;
   }

@@ -23,7 +23,12 @@ struct FrameCosts {
   std::atomic<std::uint64_t> frames{0};
   std::atomic<std::int64_t> render_cpu_ns{0}, track_cpu_ns{0};
   std::atomic<bool> ended{false};
+  // Steady-clock times (ns since its epoch) of the source's start and end, for the achieved frame rate.
+  std::atomic<std::int64_t> started_ns{0}, ended_ns{0};
 };
+
+// Steady-clock now, ns.
+std::int64_t SteadyNs();
 
 struct SourcePacing {
   double wall_fps = 2.0;   // most frames per wall-clock second

@@ -20,16 +20,20 @@ store::TrocarPose ToStoredPose(const vision::TrocarPose& pose) {
 }
 
 VisionFrameProcessor::VisionFrameProcessor(std::shared_ptr<const vision::CeilingTarget> target, const vision::Rig& rig,
-                                           const vision::InstrumentCatalog& catalog, vision::TrocarTrackerOptions options)
+                                           const vision::InstrumentCatalog& catalog, vision::TrocarTrackerOptions options,
+                                           std::int64_t max_predicted_interval_us)
     : target_(std::move(target)),
       rig_(rig),
       tracker_((target_ ? *target_ : throw std::invalid_argument("VisionFrameProcessor needs a target")), rig.camera, options),
-      tools_(rig, catalog) {}
+      tools_(rig, catalog),
+      max_predicted_interval_us_(max_predicted_interval_us) {}
 
 ingest::FrameOutput VisionFrameProcessor::process(const ingest::Frame& frame) {
   ingest::FrameOutput out;
   if (frame.image.type() != CV_8UC3 || frame.image.cols != rig_.camera.width || frame.image.rows != rig_.camera.height)
     return out;
+  if (last_t_us_ && frame.t_us - *last_t_us_ > max_predicted_interval_us_) tracker_.Reset();
+  last_t_us_ = frame.t_us;
   const vision::TrackedFrame tracked = tracker_.Track(frame.image, frame.t_us);
   std::optional<Eigen::Isometry3d> room_from_camera;
   if (tracked.pose.valid()) {
@@ -43,6 +47,7 @@ ingest::FrameOutput VisionFrameProcessor::process(const ingest::Frame& frame) {
 
 std::string VisionBridgeOptions::Check() const {
   if (folder.empty()) return "the vision folder is not set";
+  if (max_predicted_interval_us < 0) return "max_predicted_interval_us must be >= 0";
   return tracker.Check();
 }
 
@@ -72,7 +77,7 @@ std::unique_ptr<VisionFrameProcessor> VisionBridge::make(const std::string& port
   const vision::Rig rig = vision::RigFromJson(rig_json, options_.folder, "rig of port " + port);
   if (rig.port != port)
     throw std::invalid_argument("rig of port " + port + ": it names port '" + rig.port + "'");
-  return std::make_unique<VisionFrameProcessor>(target_, rig, catalog_, options_.tracker);
+  return std::make_unique<VisionFrameProcessor>(target_, rig, catalog_, options_.tracker, options_.max_predicted_interval_us);
 }
 
 ingest::FrameProcessorFactory VisionBridge::Factory(std::shared_ptr<const VisionBridge> bridge) {

@@ -28,8 +28,11 @@ class VisionFrameProcessor final : public ingest::FrameProcessor {
  public:
   // target is shared by every port of the service. Throws std::invalid_argument when the rig's camera is
   // unusable or the catalog is empty.
+  // max_predicted_interval_us: frames further apart than this are found by full detection (see
+  // VisionBridgeOptions).
   VisionFrameProcessor(std::shared_ptr<const vision::CeilingTarget> target, const vision::Rig& rig,
-                       const vision::InstrumentCatalog& catalog, vision::TrocarTrackerOptions options = {});
+                       const vision::InstrumentCatalog& catalog, vision::TrocarTrackerOptions options = {},
+                       std::int64_t max_predicted_interval_us = 100000);
   // A frame of another size than the rig's camera, or not 8-bit BGR, is an ordinary bad frame: empty output.
   ingest::FrameOutput process(const ingest::Frame& frame) override;
 
@@ -40,12 +43,21 @@ class VisionFrameProcessor final : public ingest::FrameProcessor {
   vision::Rig rig_;
   vision::TrocarTracker tracker_;
   ToolTracking tools_;
+  std::int64_t max_predicted_interval_us_;
+  std::optional<std::int64_t> last_t_us_;
 };
 
 struct VisionBridgeOptions {
   // Folder with poster.json, instruments.json and the rigs' camera files.
   std::filesystem::path folder;
   vision::TrocarTrackerOptions tracker;
+  // Longest frame interval, us, across which the tracker's prediction (tracking mode) is used. Tracking
+  // mode looks for each cross where the last frames' motion puts it; that holds between frames of a
+  // camera running at its rate (33 ms at 30 Hz, 100 ms with two frames dropped), but from a low-rate or
+  // stalled source (a 5 Hz upload, the demo's cameras) the trocar has moved too far and the crosses it
+  // refines in place can be the wrong edges, a pose off by 5-15 mm that nothing flags. Beyond this the
+  // frame is found by full detection (~3 ms instead of ~1.3 ms at 640x480).
+  std::int64_t max_predicted_interval_us = 100000;
   std::string Check() const;
 };
 

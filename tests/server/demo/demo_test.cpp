@@ -44,14 +44,19 @@ void Compare(const st::server::demo::Demo& demo, const st::server::demo::DemoWor
     else if (s.present()) ++e.wrong_code;
     if (s.code == truth->code && s.has_tip()) e.tip_mm.push_back((s.tip_in_room_mm - truth->tip_in_room()).norm());
   }
-  for (const auto& port : ports)
+  for (const auto& port : ports) {
+    std::vector<double> pos;
     for (const auto& p : store.read_poses(session, port)) {
       const auto truth = demo.truth(session, port, p.t_us);
       REQUIRE(truth);
       const Eigen::Isometry3d room_from_camera = truth->room_from_trocar * world.trocar_from_camera();
       e.rot_deg.push_back(st::testing::RotationErrorDeg(st::testing::FromStored(p), room_from_camera));
       e.pos_mm.push_back(st::testing::PositionErrorMm(st::testing::FromStored(p), room_from_camera));
+      pos.push_back(e.pos_mm.back());
     }
+    std::printf("session %lld port %s: %zu poses, position median %.2f p95 %.2f mm\n", static_cast<long long>(session),
+                port.c_str(), pos.size(), st::testing::QuantileOf(pos, 0.5), st::testing::QuantileOf(pos, 0.95));
+  }
 }
 
 }  // namespace
@@ -147,13 +152,13 @@ TEST_CASE("a short accelerated demo stores sessions, events, metrics and scores 
   CHECK(e.samples >= 100);
   CHECK(e.rot_deg.size() >= 0.95 * e.samples);
   CHECK(st::testing::QuantileOf(e.rot_deg, 0.5) <= 0.05);
-  CHECK(st::testing::QuantileOf(e.rot_deg, 0.95) <= 0.15);
+  CHECK(st::testing::QuantileOf(e.rot_deg, 0.95) <= 0.10);  // the trocar issue's bound
   CHECK(st::testing::QuantileOf(e.pos_mm, 0.5) <= 1.0);
-  CHECK(st::testing::QuantileOf(e.pos_mm, 0.95) <= 3.0);
+  CHECK(st::testing::QuantileOf(e.pos_mm, 0.95) <= 2.0);     // the trocar issue's bound
   CHECK(e.right_code >= 0.95 * e.present);
   CHECK(e.wrong_code <= 0.01 * e.present);
   CHECK(e.empty_right >= 0.95 * e.empty);
-  CHECK(st::testing::QuantileOf(e.tip_mm, 0.5) <= 2.0);
+  CHECK(st::testing::QuantileOf(e.tip_mm, 0.5) <= 2.0);   // the instrument issue's bounds
   CHECK(st::testing::QuantileOf(e.tip_mm, 0.95) <= 5.0);
   std::error_code ec;
   std::filesystem::remove_all(folder, ec);
