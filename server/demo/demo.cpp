@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <iostream>
 #include <random>
+#include <set>
 #include <stdexcept>
 
 #include "analytics/timeline/cholecystectomy_simulator.h"
@@ -258,6 +259,15 @@ void Demo::start() {
   const std::string token = auth::CreateToken(service_.store(), auth::Role::kAdmin, std::nullopt, "demo driver (revoked when the demo stops)", &token_id);
   token_id_ = token_id;
   api_ = std::make_unique<Api>(service_.base_url(), token);
+  // Sessions a previous demo left running (it was killed, not stopped) would hold their rooms forever:
+  // stop them, so that their final analysis is stored and the rooms are free.
+  std::set<store::Id> ours(labs_.begin(), labs_.end());
+  for (const auto& r : rooms_) ours.insert(r.first);
+  store::SessionFilter running;
+  running.state = store::SessionState::kRunning;
+  running.limit = 1000;
+  for (const auto& s : service_.store().list_sessions(running))
+    if (ours.count(s.room_id)) api_->post("/api/v1/sessions/" + std::to_string(s.id) + "/stop");
   measure_frame_cost();
   for (std::size_t r = 0; r < rooms_.size(); ++r)
     threads_.emplace_back([this, r] { run_room(static_cast<int>(r), rooms_[r].first, rooms_[r].second); });
