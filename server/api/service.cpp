@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "server/analysis/engine_analyzer.h"
+#include "server/api/static_files.h"
 #include "server/io/cohort_json.h"
 #include "server/io/procedure_model_io.h"
 
@@ -44,7 +45,11 @@ Service::Service(config::ServiceConfig config, ServiceParts parts)
                                                                 [this] { return stopping_.load(); }, config_.demo});
   RouterOptions router_options;
   router_options.max_json_bytes = config_.max_json_bytes;
+  router_options.auth_limits.max_failures = config_.auth_max_failures;
+  router_options.auth_limits.window_s = config_.auth_window_s;
+  router_options.auth_limits.lockout_s = config_.auth_lockout_s;
   router_ = std::make_unique<Router>(ApiRoutes(*context_), *auth_, *store_, metrics_, router_options);
+  if (const auto web = FindWebRoot(config_.web_root)) static_files_ = std::make_unique<StaticFiles>(*web);
 
   metrics_.gauge("st_event_stream_clients", "Connected Server-Sent-Event clients.",
                  [this] { return static_cast<double>(hub_.subscribers()); });
@@ -73,12 +78,23 @@ Service::Service(config::ServiceConfig config, ServiceParts parts)
 Service::~Service() { shutdown(); }
 
 std::string Service::base_url() const {
-  return "http://" + config::ParseListen(config_.listen).host + ":" + std::to_string(port_);
+  return std::string(config_.tls() ? "https://" : "http://") + config::ParseListen(config_.listen).host + ":" + std::to_string(port_);
 }
 
 void Service::start() {
   const auto address = config::ParseListen(config_.listen);
-  http_ = std::make_unique<httplib::Server>();
+  if (config_.tls()) {
+    // Debian's cpp-httplib is built with CPPHTTPLIB_OPENSSL_SUPPORT against the system OpenSSL.
+    for (const auto& f : {config_.tls_cert, config_.tls_key})
+      if (!std::filesystem::is_regular_file(f)) throw std::runtime_error("TLS file " + f + " is not readable");
+    auto tls = std::make_unique<httplib::SSLServer>(config_.tls_cert.c_str(), config_.tls_key.c_str());
+    if (!tls->is_valid())
+      throw std::runtime_error("cannot use TLS certificate " + config_.tls_cert + " with key " + config_.tls_key +
+                               " (not PEM, or the key does not match)");
+    http_ = std::move(tls);
+  } else {
+    http_ = std::make_unique<httplib::Server>();
+  }
   const int threads = config_.http_threads;
   http_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
   http_->set_payload_max_length(config_.max_upload_bytes);
@@ -87,6 +103,7 @@ void Service::start() {
   // Small JSON replies must not wait for the peer's delayed ACK (Nagle): that alone costs ~40 ms a reply.
   http_->set_tcp_nodelay(true);
   router_->mount(*http_);
+  if (static_files_) static_files_->mount(*http_);  // after the API: its routes take precedence
   if (address.port == 0) {
     port_ = http_->bind_to_any_port(address.host.c_str());
     if (port_ <= 0) throw std::runtime_error("cannot listen on " + address.host + ":0");
@@ -104,6 +121,8 @@ void Service::attach_camera(store::Id session_id, const std::string& port, std::
   auto worker = std::make_unique<ingest::CameraWorker>(
       session_id, port, std::move(source), std::move(processor),
       [pipeline](store::IngestBatch b) { pipeline->ingest(b); }, options);
+  // Source faults are marked in the session's timeline as gap / gap_end events.
+  worker->set_event_sink([store = store_.get()](store::Event e) { store->add_events({e}); });
   worker->start();
   std::lock_guard lock(workers_mutex_);
   // Workers whose finite source ended have committed everything: release them (threads joined, processor

@@ -31,6 +31,19 @@ struct ServiceConfig {
   std::map<std::string, std::string> procedure_model_files;
   // The data are simulated (`serve --demo`): /healthz and the board say so, so that every page can.
   bool demo = false;
+  // Directory of the web pages (web/ of the source tree). Empty: the source tree's web/ for a build run
+  // from its tree, else <executable>/../share/smart-trocar/web; no pages are served when neither exists.
+  std::string web_root;
+  // HTTPS through OpenSSL: PEM certificate (chain) and private key files. Both or neither; with neither
+  // the service speaks plain HTTP (loopback, or behind a TLS-terminating proxy).
+  std::string tls_cert;
+  std::string tls_key;
+  // Failed authentications per client address within auth_window_s before the address gets 429 for
+  // auth_lockout_s (server/auth/rate_limiter.h).
+  int auth_max_failures = 10;
+  int auth_window_s = 60;
+  int auth_lockout_s = 60;
+  bool tls() const { return !tls_cert.empty(); }
   std::string Check() const;
 };
 
