@@ -5,6 +5,7 @@
 // when a vision folder is given (--vision), or always with --demo, whose simulated hospital
 // (server/demo) writes its own folder beside the database.
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 
 #include "server/api/service.h"
@@ -84,7 +85,10 @@ int Serve(const std::vector<std::string>& argv) {
     simulation = std::make_unique<st::server::demo::Demo>(service, assets.world,
                                                           st::server::vision_bridge::VisionBridge::Factory(bridge), demo_options);
     simulation->start();
-    std::cerr << "smart-trocar: demo running: the board is at " << service.base_url() << "/api/v1/board (simulated data)\n";
+    // Where to look and how to sign in; the token itself stays in its 0600 file, never on a terminal or in a log.
+    const auto token_file = std::filesystem::absolute(config.db_path).parent_path() / "admin.token";
+    std::cerr << "smart-trocar: demo running (simulated data): open " << service.base_url()
+              << "/board.html and sign in with the token in " << token_file.string() << "\n";
   }
 
   int signal_number = 0;
