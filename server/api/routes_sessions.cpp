@@ -1,6 +1,8 @@
 // Sessions: create, start, stop, list; the edge devices' batch ingest; results (metrics, score,
 // trajectory, events, timeline) and the report route.
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "server/api/json_fields.h"
 #include "server/api/json_views.h"
@@ -216,12 +218,25 @@ void AddSessionRoutes(std::vector<Route>& routes, ServiceContext& ctx) {
                       std::vector<analytics::InstrumentSample> samples;
                       for (auto& x : store.read_samples(s.id))
                         if (!port || x.port == *port) samples.push_back(std::move(x));
-                      // Uniform decimation keeps the first and last samples and the time base honest.
+                      // Uniform decimation per port, max_points shared among the ports: decimating the
+                      // interleaved stream as one would keep only the ports whose samples fall on the
+                      // stride. Each port keeps its first samples' time base; the answer is in time order.
                       const std::size_t n = samples.size();
-                      const std::size_t stride =
-                          n <= static_cast<std::size_t>(max_points) ? 1 : (n + max_points - 1) / max_points;
+                      std::map<std::string, std::vector<std::size_t>> by_port;
+                      for (std::size_t i = 0; i < n; ++i) by_port[samples[i].port].push_back(i);
+                      const std::size_t per_port =
+                          std::max<std::size_t>(2, static_cast<std::size_t>(max_points) / std::max<std::size_t>(1, by_port.size()));
+                      std::size_t stride = 1;
+                      std::vector<std::size_t> kept;
+                      for (const auto& [name, indices] : by_port) {
+                        const std::size_t m = indices.size();
+                        const std::size_t port_stride = m <= per_port ? 1 : (m + per_port - 1) / per_port;
+                        stride = std::max(stride, port_stride);
+                        for (std::size_t k = 0; k < m; k += port_stride) kept.push_back(indices[k]);
+                      }
+                      std::sort(kept.begin(), kept.end());
                       nlohmann::json points = nlohmann::json::array();
-                      for (std::size_t i = 0; i < n; i += stride) {
+                      for (const std::size_t i : kept) {
                         const auto& x = samples[i];
                         points.push_back({{"t_s", x.t_us * 1e-6},
                                           {"port", x.port},

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <map>
 
 #include "tests/server/openapi_check.h"
 #include "tests/server/service_fixture.h"
@@ -102,6 +103,20 @@ TEST_CASE("full flow: create, start, stream samples, stop, read metrics, score a
   CHECK(trajectory["total"] == 300);
   CHECK(trajectory["points"].size() == 100);
   CHECK(trajectory["stride"] == 3);
+  // Without a port, max_points is shared by the ports, each decimated on its own: both hands stay in.
+  const auto both = Expect(t.get(base + "/trajectory?max_points=100"), 200, "GET", base + "/trajectory");
+  CHECK(both["total"] == 600);
+  std::map<std::string, int> per_port;
+  double last_t = -1;
+  bool in_order = true;
+  for (const auto& p : both["points"]) {
+    ++per_port[p["port"].get<std::string>()];
+    in_order = in_order && p["t_s"].get<double>() >= last_t;
+    last_t = p["t_s"].get<double>();
+  }
+  CHECK(per_port["P1"] == 50);
+  CHECK(per_port["P2"] == 50);
+  CHECK(in_order);
 
   const auto report = Expect(t.get(base + "/report?format=json"), 200, "GET", base + "/report");
   CHECK(report["metrics"]["ports"]["P1"]["insertions"] == 1);
