@@ -143,9 +143,8 @@ int read_size(const cv::FileStorage& fs, const std::string& key, const std::stri
   return v;
 }
 
-}  // namespace
-
-PinholeCamera LoadCamera(const std::filesystem::path& path) {
+// LoadCamera's body; it turns any other exception into the file's fault.
+PinholeCamera LoadCameraFile(const std::filesystem::path& path) {
   const std::string where = path.string();
   const std::string ext = lower_extension(path);
   if (ext != ".yaml" && ext != ".yml" && ext != ".json" && ext != ".xml")
@@ -193,6 +192,20 @@ PinholeCamera LoadCamera(const std::filesystem::path& path) {
   }
   if (const std::string problem = c.Check(); !problem.empty()) throw std::invalid_argument(where + ": " + problem);
   return c;
+}
+
+}  // namespace
+
+PinholeCamera LoadCamera(const std::filesystem::path& path) {
+  // OpenCV's parsers throw more than cv::Exception on some malformed files (std::length_error from a
+  // string sized by garbage, found by fuzz_camera): every such failure is the file's, and said so.
+  try {
+    return LoadCameraFile(path);
+  } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(path.string() + ": not a valid camera file (" + e.what() + ")");
+  }
 }
 
 void SaveCamera(const PinholeCamera& camera, const std::filesystem::path& path) {

@@ -61,11 +61,17 @@ StereoCamera LoadStereoCamera(const PinholeCamera& left, const std::filesystem::
   StereoCamera stereo;
   stereo.left = left;
   stereo.right = LoadCamera(path);
-  cv::FileStorage fs(path.string(), cv::FileStorage::READ);
-  if (!fs.isOpened()) throw std::invalid_argument("cannot read stereo camera file " + path.string());
   cv::Mat r, t;
-  fs["R"] >> r;
-  fs["T"] >> t;
+  try {  // OpenCV's parser throws cv::Exception and, on some garbage, other std::exceptions
+    cv::FileStorage fs(path.string(), cv::FileStorage::READ);
+    if (!fs.isOpened()) throw std::invalid_argument("cannot read stereo camera file " + path.string());
+    fs["R"] >> r;
+    fs["T"] >> t;
+  } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(path.string() + ": R and T must be OpenCV matrices (" + e.what() + ")");
+  }
   if (r.rows != 3 || r.cols != 3) throw std::invalid_argument(path.string() + ": R must be a 3x3 matrix");
   if (t.total() != 3) throw std::invalid_argument(path.string() + ": T must have 3 elements");
   r.convertTo(r, CV_64F);
