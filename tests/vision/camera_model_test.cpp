@@ -128,6 +128,13 @@ TEST_CASE("malformed camera files give errors naming the problem", "[vision][cam
                "distortion_coefficients");
   expect_error("%YAML:1.0\nimage_width: [1, 2\n", "camera file");
   expect_error("{\"image_width\": \"wide\"}", "image_width", ".json");
+  // Not text: refused before OpenCV's parser, which has thrown std::length_error and looped on such
+  // bytes (fuzz_camera); and what it throws on odd but textual input still comes out as the file's error.
+  expect_error(std::string("%YAML:1.0\nimage_width: 640\n\0\n", 28), "line 3: control byte 0");
+  expect_error(kGoodYaml + std::string("# \xff\xfe\n"), "not UTF-8");
+  const auto commented = TempPath("commented.yaml");
+  WriteText(commented, kGoodYaml + std::string("# caf\xc3\xa9: a UTF-8 comment is text\n"));
+  CHECK_NOTHROW(LoadCamera(commented));
   CHECK_THROWS_WITH(LoadCamera(TempPath("absent.yaml")), Catch::Contains("no such camera file"));
   CHECK_THROWS_WITH(LoadCamera(TempPath("camera.txt")), Catch::Contains("must end in"));
 }

@@ -2,6 +2,8 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <system_error>
 
@@ -102,6 +104,37 @@ double PinholeCamera::vertical_fov_rad() const {
 
 namespace {
 
+// A camera file is text: OpenCV writes ASCII, people may add UTF-8 comments. Anything else (NUL, control
+// bytes, invalid UTF-8) is refused before OpenCV's parser sees it, which on such bytes has thrown
+// std::length_error and looped without end (both found by fuzz_camera). Files over 1 MB are refused too:
+// a camera file with per-view errors of thousands of views is a few hundred kB.
+void check_camera_text(const std::filesystem::path& path, const std::string& where) {
+  constexpr std::uintmax_t kMaxBytes = 1 << 20;
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw std::invalid_argument(where + ": cannot be read (" + ec.message() + ")");
+  if (size > kMaxBytes) throw std::invalid_argument(where + ": " + std::to_string(size) + " bytes is too large for a camera file");
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) throw std::invalid_argument(where + ": cannot be read");
+  std::size_t line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') ++line;
+    if (c < 0x80) {
+      if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f)
+        throw std::invalid_argument(where + ": line " + std::to_string(line) + ": control byte " + std::to_string(c) + " in a text file");
+      continue;
+    }
+    // UTF-8: a lead byte 110xxxxx, 1110xxxx or 11110xxx, then that many 10xxxxxx continuation bytes.
+    const int more = (c & 0xe0) == 0xc0 ? 1 : (c & 0xf0) == 0xe0 ? 2 : (c & 0xf8) == 0xf0 ? 3 : -1;
+    bool ok = more > 0 && i + static_cast<std::size_t>(more) < text.size();
+    for (int k = 1; ok && k <= more; ++k) ok = (static_cast<unsigned char>(text[i + static_cast<std::size_t>(k)]) & 0xc0) == 0x80;
+    if (!ok) throw std::invalid_argument(where + ": line " + std::to_string(line) + ": bytes that are not UTF-8 text");
+    i += static_cast<std::size_t>(more);
+  }
+}
+
 std::string lower_extension(const std::filesystem::path& p) {
   std::string e = p.extension().string();
   for (auto& ch : e) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
@@ -150,6 +183,7 @@ PinholeCamera LoadCameraFile(const std::filesystem::path& path) {
   if (ext != ".yaml" && ext != ".yml" && ext != ".json" && ext != ".xml")
     throw std::invalid_argument(where + ": camera file must end in .yaml, .yml, .json or .xml");
   if (!std::filesystem::is_regular_file(path)) throw std::invalid_argument(where + ": no such camera file");
+  check_camera_text(path, where);
   cv::FileStorage fs;
   try {
     if (!fs.open(path.string(), cv::FileStorage::READ)) throw std::invalid_argument(where + ": cannot be read as a camera file");
