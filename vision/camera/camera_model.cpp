@@ -242,6 +242,16 @@ PinholeCamera LoadCamera(const std::filesystem::path& path) {
   }
 }
 
+cv::Mat NormalizedCoordinateMap(const PinholeCamera& camera) {
+  cv::Mat map(camera.height, camera.width, CV_32FC2);
+  for (int v = 0; v < camera.height; ++v)
+    for (int u = 0; u < camera.width; ++u) {
+      const Eigen::Vector2d n = camera.undistort_to_normalized(Eigen::Vector2d(u, v));
+      map.at<cv::Vec2f>(v, u) = cv::Vec2f(static_cast<float>(n.x()), static_cast<float>(n.y()));
+    }
+  return map;
+}
+
 void SaveCamera(const PinholeCamera& camera, const std::filesystem::path& path) {
   if (const std::string problem = camera.Check(); !problem.empty())
     throw std::invalid_argument("camera to save is invalid: " + problem);

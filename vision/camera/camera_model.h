@@ -63,6 +63,10 @@ struct PinholeCamera {
   bool has_distortion() const;
 };
 
+// The undistorted normalised coordinates of every pixel centre, as a height x width CV_32FC2 table: for
+// per-pixel work that would otherwise run undistort_to_normalized's Newton iterations each frame.
+cv::Mat NormalizedCoordinateMap(const PinholeCamera& camera);
+
 // Reads a camera file; the format follows the extension (.yaml/.yml/.xml or .json, all through
 // cv::FileStorage). Throws std::invalid_argument naming the file and the bad or missing key.
 PinholeCamera LoadCamera(const std::filesystem::path& path);

@@ -179,12 +179,7 @@ DiscDetector::DiscDetector(PinholeCamera camera, Eigen::Isometry3d trocar_from_c
   if (const std::string e = camera_.Check(); !e.empty()) throw std::invalid_argument("disc detector camera: " + e);
   if (catalog_.instruments.empty()) throw std::invalid_argument("disc detector: the instrument catalog is empty");
   if (const std::string e = options_.Check(); !e.empty()) throw std::invalid_argument("disc detector options: " + e);
-  rays_.create(camera_.height, camera_.width, CV_32FC2);
-  for (int v = 0; v < camera_.height; ++v)
-    for (int u = 0; u < camera_.width; ++u) {
-      const Eigen::Vector2d n = camera_.undistort_to_normalized(Eigen::Vector2d(u, v));
-      rays_.at<cv::Vec2f>(v, u) = cv::Vec2f(static_cast<float>(n.x()), static_cast<float>(n.y()));
-    }
+  rays_ = NormalizedCoordinateMap(camera_);
   // Step 2's gate: along each subsampled pixel's ray, the smallest angle from the trocar axis of a point
   // within the depth range (32 depths, geometrically spaced, are finer than the disc's own angular size).
   cv::Mat feasible((camera_.height + 1) / 2, (camera_.width + 1) / 2, CV_8U, cv::Scalar(0));

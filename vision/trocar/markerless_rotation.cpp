@@ -90,12 +90,7 @@ MarkerlessRotationTracker::MarkerlessRotationTracker(PinholeCamera camera, const
   const cv::Rect image(0, 0, camera_.width, camera_.height);
   roi_ = options_.roi.area() > 0 ? options_.roi : image;
   if ((roi_ & image) != roi_) throw std::invalid_argument("markerless options: the roi lies outside the image");
-  reference_rays_.create(camera_.height, camera_.width, CV_32FC2);
-  for (int v = 0; v < camera_.height; ++v)
-    for (int u = 0; u < camera_.width; ++u) {
-      const Eigen::Vector2d n = camera_.undistort_to_normalized(Eigen::Vector2d(u, v));
-      reference_rays_.at<cv::Vec2f>(v, u) = cv::Vec2f(static_cast<float>(n.x()), static_cast<float>(n.y()));
-    }
+  reference_rays_ = NormalizedCoordinateMap(camera_);
   Reset();
 }
 
