@@ -1,0 +1,92 @@
+// smart-trocar eval forceps: the forceps issue's figures on rendered laparoscope sequences with ground
+// truth (vision/forceps/forceps_scenes.h): jaws opening and closing, motion, roll, the instrument leaving
+// the view and returning. The part forest and priors are trained at start-up on separate random frames of
+// a different tissue (fixed seeds).
+#include <filesystem>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "analytics/stats/summary.h"
+#include "server/cli/args.h"
+#include "server/cli/registry.h"
+#include "vision/forceps/forceps_drawing.h"
+#include "vision/forceps/forceps_evaluation.h"
+
+namespace {
+
+int EvalForceps(const std::vector<std::string>& argv) {
+  st::cli::Args args("smart-trocar eval forceps [--sequences N] [--frames N] [--train-frames N] [--seed S] [--draw DIR]",
+                     "Tips, strict PCP, jaw opening, re-acquisition and speed of the CRF forceps tracker on rendered\n"
+                     "640x480 laparoscope sequences, and prints JSON. --draw writes every 40th frame with the parts drawn.");
+  args.option("sequences", "N", "sequences", "4").option("frames", "N", "frames per sequence (30 Hz)", "240")
+      .option("train-frames", "N", "rendered training frames", "120").option("seed", "S", "sequence seed", "1")
+      .option("draw", "DIR", "write annotated PNGs here").option("draw-every", "N", "draw every Nth frame", "40")
+      .flag("per-frame", "print one line per frame to stderr (errors, region, confidence)");
+  args.parse(argv);
+  const int sequences = static_cast<int>(args.get_int("sequences")), frames = static_cast<int>(args.get_int("frames"));
+  if (sequences < 1 || frames < 60) throw st::cli::UsageError("--sequences must be >= 1 and --frames >= 60");
+  const auto draw = args.get_optional("draw");
+  const int draw_every = std::max(1, static_cast<int>(args.get_int("draw-every")));
+  const bool per_frame = args.is_set("per-frame");
+  if (draw) std::filesystem::create_directories(*draw);
+  cv::setNumThreads(1);
+  st::vision::ForcepsTrainingOptions training;
+  training.frames = static_cast<int>(args.get_int("train-frames"));
+  const double t0 = st::vision::ThreadCpuMs();
+  auto model = std::make_shared<const st::vision::ForcepsModel>(st::vision::TrainForcepsModel(training));
+  const double train_ms = st::vision::ThreadCpuMs() - t0;
+  st::vision::ForcepsTrackerOptions options;
+  options.camera = st::vision::ForcepsCamera();
+  st::vision::ForcepsTracker tracker(model, options);
+  st::vision::ForcepsSequenceFigures all;
+  nlohmann::json per_sequence = nlohmann::json::array();
+  const auto seed = static_cast<std::uint64_t>(args.get_int("seed"));
+  for (int s = 0; s < sequences; ++s) {
+    const st::vision::LaparoscopeRenderer renderer(options.camera, st::vision::ForcepsTissue(seed * 100 + static_cast<std::uint64_t>(s) + 7));
+    const auto seq = st::vision::ForcepsSequence(seed * 100 + static_cast<std::uint64_t>(s), options.camera, frames, frames / 2);
+    const auto fig = st::vision::RunForcepsSequence(renderer, seq, tracker, [&](int f, const st::vision::LaparoscopeFrame& frame,
+                                                                               const st::vision::ForcepsPose& pose, const st::vision::ForcepsFrameScore& score) {
+      if (per_frame)
+        std::cerr << "seq " << s << " frame " << f << (pose.status == st::vision::ForcepsStatus::kOk ? " ok" : " lost") << (pose.full_frame ? " full" : " roi")
+                  << " L " << score.left_error_px << " R " << score.right_error_px << " C " << score.joint_error_px << " open "
+                  << pose.opening_rad * 57.2958 << "/" << seq[static_cast<size_t>(f)].truth.opening_rad * 57.2958 << " img " << pose.image_opening_rad * 57.2958
+                  << " conf " << pose.confidence << "\n";
+      if (!draw || f % draw_every != 0) return;
+      cv::Mat out = frame.image.clone();
+      st::vision::DrawForcepsPose(out, pose, &seq[static_cast<size_t>(f)].truth);
+      cv::imwrite(*draw + "/forceps_s" + std::to_string(s) + "_f" + std::to_string(f) + ".png", out);
+    });
+    per_sequence.push_back({{"scored", fig.scored}, {"both_tips_within_10px", fig.scored ? double(fig.both_tips_within) / fig.scored : 0.0},
+                            {"reacquisition_frames", fig.reacquisition_frames}});
+    all.Add(fig);
+  }
+  namespace sa = st::analytics;
+  const double total_ms = [&] { double t = 0; for (double m : all.ms_per_frame) t += m; return t; }();
+  nlohmann::json out = {
+      {"frames", all.frames},
+      {"scored_frames", all.scored},
+      {"found_share", all.scored ? double(all.found) / all.scored : 0.0},
+      {"both_tips_within_10px_share", all.scored ? double(all.both_tips_within) / all.scored : 0.0},
+      {"strict_pcp_alpha_0_5", all.scored ? double(all.pcp_correct) / (2.0 * all.scored) : 0.0},
+      {"worse_tip_error_median_px", sa::Median(all.tip_error_px)},
+      {"jaw_opening_error_median_deg", sa::Median(all.opening_error_deg)},
+      {"jaw_opening_error_p90_deg", sa::Percentile(all.opening_error_deg, 90.0)},
+      {"shaft_angle_error_median_deg", sa::Median(all.shaft_angle_error_deg)},
+      {"reacquisition_frames", all.reacquisition_frames},
+      {"withdrawn_frames", all.withdrawn_frames},
+      {"withdrawn_reported_lost_share", all.withdrawn_frames ? double(all.withdrawn_reported_lost) / all.withdrawn_frames : 0.0},
+      {"ms_per_frame_median", sa::Median(all.ms_per_frame)},
+      {"ms_per_frame_p95", sa::Percentile(all.ms_per_frame, 95.0)},
+      {"fps_single_thread", all.frames / (total_ms * 1e-3)},
+      {"training_ms", train_ms},
+      {"training_patches", model->training_patches},
+      {"sequences", per_sequence}};
+  std::cout << out.dump(2) << "\n";
+  return 0;
+}
+
+const st::cli::RegisterCommand kEvalForceps("eval", "forceps", "CRF forceps pose on rendered laparoscope sequences", EvalForceps);
+
+}  // namespace

@@ -1,0 +1,47 @@
+// Training of the forceps detector's learned parts on rendered laparoscope frames with known part positions:
+// the HOG part forest (unary potentials) and the kinematic priors (relative jaw length, open/closed angle
+// mixture). Fixed seeds make the model a deterministic function of its options.
+//
+// Patch labels, on the 5 px grid of patch centres: tip / joint within positive_radius_px of a true jaw tip /
+// the joint; shaft within positive_radius_px of the shaft's centre line from one jaw length behind the joint
+// on (the shaft looks the same along its length, so any point of it is a shaft point); background farther
+// than negative_radius_px from tips, joint and the shaft's outline, half of it drawn from on and next to
+// the instrument (jaw middles, shaft edges: the hard negatives), a third from tissue that passes the colour
+// gate (wet highlights, pale fat: what the forest must reject at run time) and the rest from anywhere.
+// Thread-safety: a ForcepsModel is immutable after training; share it between trackers freely.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "vision/forceps/forceps_priors.h"
+#include "vision/forceps/part_candidates.h"
+#include "vision/forceps/part_forest.h"
+
+namespace st::vision {
+
+struct ForcepsTrainingOptions {
+  // Rendered training frames (random poses, see RandomForcepsFrame), ~60 ms each with the forest.
+  int frames = 120;
+  std::uint64_t seed = 2024;
+  double positive_radius_px = 4.0;
+  double negative_radius_px = 14.0;
+  // Background patches per frame: about one per five positives keeps the classes balanced.
+  int background_per_frame = 60;
+  int shaft_per_frame = 10;
+  PartForestOptions forest;
+  ColourGateOptions colour_gate;
+  ForcepsPriorsOptions priors;
+  std::string Check() const;
+};
+
+struct ForcepsModel {
+  std::shared_ptr<const PartForest> forest;
+  ForcepsPriors priors;
+  int training_patches = 0;
+};
+
+// Throws std::invalid_argument when the options fail Check().
+ForcepsModel TrainForcepsModel(const ForcepsTrainingOptions& options = {});
+
+}  // namespace st::vision

@@ -1,0 +1,93 @@
+#include "vision/forceps/part_candidates.h"
+
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+
+namespace st::vision {
+
+std::string PartCandidatesOptions::Check() const {
+  if (max_tips < 2 || max_joints < 1 || max_shafts < 1) return "need at least 2 tips, 1 joint and 1 shaft hypothesis";
+  if (!(min_probability >= 0 && min_probability < 1)) return "min_probability must be in [0, 1)";
+  if (!(nms_radius_px > 0)) return "nms_radius_px must be positive";
+  if (!(min_energy >= 0)) return "min_energy must not be negative";
+  return "";
+}
+
+std::string ColourGateOptions::Check() const {
+  if (!(max_red_minus_green < 256)) return "max_red_minus_green must be below 256";
+  return "";
+}
+
+cv::Mat InstrumentColourGate(const cv::Mat& bgr, const HogField& field, const ColourGateOptions& options) {
+  if (auto e = options.Check(); !e.empty()) throw std::invalid_argument("colour gate: " + e);
+  if (bgr.empty() || bgr.type() != CV_8UC3) throw std::invalid_argument("colour gate: the image must be 8-bit BGR");
+  const int w = field.i1() - field.i0(), h = field.j1() - field.j0();
+  cv::Mat gate(h, w, CV_8U, cv::Scalar(255));
+  if (options.max_red_minus_green <= 0) return gate;
+  const int limit = static_cast<int>(options.max_red_minus_green * 25);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const int x = HogField::kGrid * (i + field.i0()), y = HogField::kGrid * (j + field.j0());
+      int sum = 0;
+      for (int dy = -2; dy <= 2; ++dy) {
+        const uchar* row = bgr.ptr<uchar>(std::clamp(y + dy, 0, bgr.rows - 1));
+        for (int dx = -2; dx <= 2; ++dx) {
+          const int u = std::clamp(x + dx, 0, bgr.cols - 1);
+          sum += static_cast<int>(row[3 * u + 2]) - static_cast<int>(row[3 * u + 1]);
+        }
+      }
+      gate.at<uchar>(j, i) = sum <= limit ? 255 : 0;
+    }
+  return gate;
+}
+
+PartCandidates FindPartCandidates(const HogField& field, const PartForest& forest, const cv::Mat& gate, const PartCandidatesOptions& options) {
+  if (auto e = options.Check(); !e.empty()) throw std::invalid_argument("part candidates: " + e);
+  const int w = field.i1() - field.i0(), h = field.j1() - field.j0();
+  if (!gate.empty() && (gate.type() != CV_8U || gate.cols != w || gate.rows != h))
+    throw std::invalid_argument("part candidates: the colour gate does not match the HOG field");
+  std::vector<float> maps[3];
+  for (auto& m : maps) m.assign(static_cast<size_t>(w) * h, 0.0f);
+  PartCandidates out;
+  for (int j = field.j0(); j < field.j1(); ++j)
+    for (int i = field.i0(); i < field.i1(); ++i) {
+      if (!gate.empty() && gate.at<uchar>(j - field.j0(), i - field.i0()) == 0) continue;
+      if (field.energy(i, j) < options.min_energy) continue;
+      const PartProbabilities p = forest.Probabilities(field, i, j);
+      ++out.patches_evaluated;
+      const size_t k = static_cast<size_t>(j - field.j0()) * w + (i - field.i0());
+      for (int c = 0; c < 3; ++c) maps[c][k] = p[static_cast<size_t>(c + 1)];
+    }
+  const int limits[3] = {options.max_tips, options.max_joints, options.max_shafts};
+  std::vector<PartCandidate>* outs[3] = {&out.tips, &out.joints, &out.shafts};
+  std::vector<int> order(static_cast<size_t>(w) * h);
+  for (int c = 0; c < 3; ++c) {
+    const auto& m = maps[c];
+    std::iota(order.begin(), order.end(), 0);
+    const auto end = std::partition(order.begin(), order.end(), [&](int k) { return m[static_cast<size_t>(k)] >= options.min_probability; });
+    std::sort(order.begin(), end, [&](int a, int b) { return m[static_cast<size_t>(a)] > m[static_cast<size_t>(b)]; });
+    for (auto it = order.begin(); it != end && static_cast<int>(outs[c]->size()) < limits[c]; ++it) {
+      const int gi = *it % w, gj = *it / w;
+      const Eigen::Vector2d grid_px(HogField::kGrid * (gi + field.i0()), HogField::kGrid * (gj + field.j0()));
+      bool suppressed = false;
+      for (const auto& kept : *outs[c])
+        if ((kept.px - grid_px).norm() < options.nms_radius_px) suppressed = true;
+      if (suppressed) continue;
+      Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+      double weight = 0;
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const int x = gi + di, y = gj + dj;
+          if (x < 0 || y < 0 || x >= w || y >= h) continue;
+          const double v = m[static_cast<size_t>(y) * w + x];
+          sum += v * Eigen::Vector2d(HogField::kGrid * (x + field.i0()), HogField::kGrid * (y + field.j0()));
+          weight += v;
+        }
+      outs[c]->push_back({sum / weight, m[static_cast<size_t>(*it)]});
+    }
+  }
+  return out;
+}
+
+}  // namespace st::vision

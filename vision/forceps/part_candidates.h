@@ -1,0 +1,62 @@
+// Part hypotheses from the part forest: the forest's class probabilities on every patch centre of a region
+// (5 px grid), then per class the strongest local maxima (greedy non-maximum suppression), each refined to
+// sub-grid precision by the probability-weighted centroid of its 3x3 grid neighbourhood. These are the
+// discrete state spaces Lambda_i of the CRF's variables.
+// An optional colour gate restricts the hypotheses to greyish pixels: steel jaws and black shafts have
+// R ~ G, while tissue, blood, vessels and fat are red or yellow (R - G of 45 and more at the renderer's and
+// a real laparoscope's white balance); the wet highlights are white and pass, and the forest tells them
+// apart. It is the laparoscopic counterpart of the paper's reduced search space, and skips most patches.
+// Thread-safety: free functions on values; safe from any thread.
+#pragma once
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "vision/forceps/hog_field.h"
+#include "vision/forceps/part_forest.h"
+
+namespace st::vision {
+
+struct PartCandidatesOptions {
+  // Hypotheses kept per class. Two tips per instrument plus clutter; one joint; many shaft points.
+  int max_tips = 10, max_joints = 6, max_shafts = 6;
+  // Lowest forest probability worth a hypothesis: a chance-level vote over four classes is 0.25.
+  float min_probability = 0.2f;
+  // Suppression radius, px: half a 12 mm jaw at 100 mm, so that the two open tips stay separate.
+  double nms_radius_px = 12.0;
+  // Patches whose mean gradient magnitude (levels/px) is below this are skipped: flat tissue carries no
+  // part, and skipping it halves the forest's work.
+  float min_energy = 3.0f;
+  std::string Check() const;
+};
+
+struct ColourGateOptions {
+  // Largest mean R - G (8-bit levels) over the 5x5 px around a patch centre for it to be evaluated; <= 0
+  // disables the gate. Half-way between a steel or black instrument (0-10) and fat, the palest tissue (45).
+  double max_red_minus_green = 28.0;
+  std::string Check() const;
+};
+
+// The gate on the patch-centre grid of `field` (rows j, columns i, CV_8U, 255 = evaluate), from the 8-bit
+// BGR image the field's grey came from. Throws std::invalid_argument for a non-BGR image.
+cv::Mat InstrumentColourGate(const cv::Mat& bgr, const HogField& field, const ColourGateOptions& options = {});
+
+struct PartCandidate {
+  Eigen::Vector2d px = Eigen::Vector2d::Zero();
+  double probability = 0.0;
+};
+
+struct PartCandidates {
+  std::vector<PartCandidate> tips, joints, shafts;
+  int patches_evaluated = 0;
+};
+
+// gate: empty, or InstrumentColourGate of the same field. Throws std::invalid_argument when the options fail
+// Check() or the gate does not match the field.
+PartCandidates FindPartCandidates(const HogField& field, const PartForest& forest, const cv::Mat& gate,
+                                  const PartCandidatesOptions& options = {});
+
+}  // namespace st::vision

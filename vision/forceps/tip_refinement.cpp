@@ -1,0 +1,63 @@
+#include "vision/forceps/tip_refinement.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace st::vision {
+namespace {
+
+// Mean R - G over three pixels across the direction n at p; a large value outside the image.
+double RedMinusGreen(const cv::Mat& bgr, const Eigen::Vector2d& p, const Eigen::Vector2d& n) {
+  double sum = 0;
+  for (int k = -1; k <= 1; ++k) {
+    const int x = static_cast<int>(std::lround(p.x() + k * n.x())), y = static_cast<int>(std::lround(p.y() + k * n.y()));
+    if (x < 0 || y < 0 || x >= bgr.cols || y >= bgr.rows) return 1e9;
+    const cv::Vec3b c = bgr.at<cv::Vec3b>(y, x);
+    sum += static_cast<double>(c[2]) - static_cast<double>(c[1]);
+  }
+  return sum / 3.0;
+}
+
+Eigen::Vector2d Refine(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen::Vector2d& tip, const TipRefinementOptions& o) {
+  const Eigen::Vector2d ct = tip - joint;
+  const double len = ct.norm();
+  if (len < 6) return tip;
+  const Eigen::Vector2d u = ct / len, n(-u.y(), u.x());
+  // Walk outwards from half-way along the jaw; the end is the last grey pixel before two tissue pixels.
+  double end = -1;
+  int tissue = 0;
+  for (double s = 0.5 * len; s <= (1.0 + o.max_shift) * len; s += 1.0) {
+    if (RedMinusGreen(bgr, joint + s * u, n) > o.max_red_minus_green) {
+      if (++tissue == 2) break;
+    } else {
+      tissue = 0;
+      end = s;
+    }
+  }
+  if (end < 0 || tissue < 2) return tip;
+  const double half_width = std::max(1.5, o.half_width_per_length * end);
+  const double s = end - half_width;
+  if (std::abs(s - len) > o.max_shift * len) return tip;
+  return joint + s * u;
+}
+
+}  // namespace
+
+std::string TipRefinementOptions::Check() const {
+  if (!(max_red_minus_green > 0 && max_red_minus_green < 256)) return "max_red_minus_green must be in (0, 256)";
+  if (!(half_width_per_length >= 0 && half_width_per_length < 0.5)) return "half_width_per_length must be in [0, 0.5)";
+  if (!(max_shift > 0 && max_shift < 2)) return "max_shift must be in (0, 2)";
+  return "";
+}
+
+PartPoints RefineTips(const cv::Mat& bgr, const PartPoints& parts, const TipRefinementOptions& options) {
+  if (auto e = options.Check(); !e.empty()) throw std::invalid_argument("tip refinement: " + e);
+  if (bgr.empty() || bgr.type() != CV_8UC3) return parts;
+  PartPoints out = parts;
+  out.left = Refine(bgr, parts.joint, parts.left, options);
+  out.right = Refine(bgr, parts.joint, parts.right, options);
+  return out;
+}
+
+}  // namespace st::vision

@@ -1,0 +1,31 @@
+// Refines the CRF's jaw tips to the jaws' ends. The part forest localises a tip to about a patch cell and
+// sometimes fires part-way along a long jaw; the jaw itself is a grey (steel) run on red tissue, so the
+// end is found by walking from the joint through the tip hypothesis, along the line joint -> tip, to where
+// R - G (mean over 3 px across the line) rises above the colour gate's limit, and backing off by the jaw's
+// half-width (the renderer's and the truth's tip is the centre of the jaw's rounded end). The move is
+// accepted only when it stays within max_shift of the hypothesis, in jaw lengths.
+// Thread-safety: a free function; safe from any thread.
+#pragma once
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "vision/forceps/forceps_priors.h"
+
+namespace st::vision {
+
+struct TipRefinementOptions {
+  // R - G above which a pixel is tissue, 8-bit levels (the colour gate's limit).
+  double max_red_minus_green = 28.0;
+  // Jaw half-width as a share of the jaw's image length (the renderer: 0.45 x 2.5 mm over 12 mm = 0.094),
+  // at least 1.5 px.
+  double half_width_per_length = 0.094;
+  // Largest accepted move, jaw lengths.
+  double max_shift = 0.6;
+  std::string Check() const;
+};
+
+// parts with both tips moved to their jaws' ends; unchanged on a grey image.
+PartPoints RefineTips(const cv::Mat& bgr, const PartPoints& parts, const TipRefinementOptions& options = {});
+
+}  // namespace st::vision
