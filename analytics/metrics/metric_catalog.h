@@ -1,6 +1,7 @@
 // The session-level metrics that reports, cohorts and scores use, in one table: name, unit, which way is
 // better, and what to practise when a trainee is behind experts on it. Formulas: instrument_metrics.h,
-// bimanual.h and attention.h; session_metrics.h says how instruments are combined.
+// bimanual.h, attention.h and grasp.h (grasps and grasp_time_s are not yet in the session summary);
+// session_metrics.h says how instruments are combined.
 // Thread-safety: constant data; safe from any thread.
 #pragma once
 #include <string>
