@@ -59,7 +59,8 @@ int EvalForceps(const std::vector<std::string>& argv) {
       cv::imwrite(*draw + "/forceps_s" + std::to_string(s) + "_f" + std::to_string(f) + ".png", out);
     });
     per_sequence.push_back({{"scored", fig.scored}, {"both_tips_within_10px", fig.scored ? double(fig.both_tips_within) / fig.scored : 0.0},
-                            {"reacquisition_frames", fig.reacquisition_frames}});
+                            {"reacquisition_frames_both_tips_within_10px", fig.reacquisition_frames},
+                            {"reacquisition_frames_joint_found", fig.reacquisition_joint_frames}});
     all.Add(fig);
   }
   namespace sa = st::analytics;
@@ -74,7 +75,8 @@ int EvalForceps(const std::vector<std::string>& argv) {
       {"jaw_opening_error_median_deg", sa::Median(all.opening_error_deg)},
       {"jaw_opening_error_p90_deg", sa::Percentile(all.opening_error_deg, 90.0)},
       {"shaft_angle_error_median_deg", sa::Median(all.shaft_angle_error_deg)},
-      {"reacquisition_frames", all.reacquisition_frames},
+      {"reacquisition_frames_both_tips_within_10px", all.reacquisition_frames},
+      {"reacquisition_frames_joint_found", all.reacquisition_joint_frames},
       {"withdrawn_frames", all.withdrawn_frames},
       {"withdrawn_reported_lost_share", all.withdrawn_frames ? double(all.withdrawn_reported_lost) / all.withdrawn_frames : 0.0},
       {"ms_per_frame_median", sa::Median(all.ms_per_frame)},

@@ -71,7 +71,7 @@ std::optional<ForcepsConfiguration> InferForcepsPose(const PartCandidates& candi
           best->unary[0] = tips[l].probability, best->unary[1] = tips[r].probability;
           best->unary[2] = joints[c].probability, best->unary[3] = s.probability;
           best->connectivity[0] = conn[c * nt + l], best->connectivity[1] = conn[c * nt + r];
-          best->relative_length = rlen, best->consistency = cons, best->rotation = rot;
+          best->relative_length = rlen, best->consistency = cons, best->rotation = rot, best->shape = priors.Shape(parts);
         }
     }
   }

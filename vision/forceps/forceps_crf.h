@@ -44,6 +44,7 @@ struct ForcepsConfiguration {
   double unary[4] = {0, 0, 0, 0};  // L, R, C, S forest probabilities
   double connectivity[2] = {0, 0};  // L, R
   double relative_length = 0, consistency = 0, rotation = 0;
+  double shape = 0;                 // rotation likelihood without the outlier share (ForcepsPriors::Shape)
   int configurations = 0;           // evaluated
 };
 

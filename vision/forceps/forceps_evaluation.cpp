@@ -16,6 +16,7 @@ ForcepsFrameScore ScoreForcepsFrame(const ForcepsPose& pose, const ForcepsTruth&
   ForcepsFrameScore s;
   s.scored = truth.all_in_image;
   s.found = pose.status == ForcepsStatus::kOk;
+  s.jaw_px = 0.5 * ((truth.left_tip_px - truth.joint_px).norm() + (truth.right_tip_px - truth.joint_px).norm());
   if (!s.scored || !s.found) return s;
   const PartPoints& p = pose.parts;
   s.left_error_px = (p.left - truth.left_tip_px).norm();
@@ -41,6 +42,7 @@ void ForcepsSequenceFigures::Add(const ForcepsSequenceFigures& o) {
   tip_error_px.insert(tip_error_px.end(), o.tip_error_px.begin(), o.tip_error_px.end());
   ms_per_frame.insert(ms_per_frame.end(), o.ms_per_frame.begin(), o.ms_per_frame.end());
   reacquisition_frames.insert(reacquisition_frames.end(), o.reacquisition_frames.begin(), o.reacquisition_frames.end());
+  reacquisition_joint_frames.insert(reacquisition_joint_frames.end(), o.reacquisition_joint_frames.begin(), o.reacquisition_joint_frames.end());
 }
 
 ForcepsSequenceFigures RunForcepsSequence(const LaparoscopeRenderer& renderer, const std::vector<ForcepsSequenceFrame>& sequence,

@@ -4,7 +4,8 @@
 //                                the truth (Ferrari et al. 2008); the share of correct jaws, both jaws counted
 //   jaw opening error            |opening - opening*|, degrees
 //   re-acquisition               frames from the first frame after a withdrawal in which every part is back
-//                                in view to the first frame with both tips within 10 px
+//                                in view to the first frame with both tips within 10 px (and, less strict,
+//                                to the first frame found with the joint within half a jaw of the truth)
 // over the frames whose parts are all in view; frames with the instrument withdrawn count as correct when
 // the tracker reports it lost. Speed is thread CPU time per track() call.
 // Thread-safety: plain values and free functions; RunForcepsSequence uses the tracker it is given.
@@ -23,6 +24,7 @@ struct ForcepsFrameScore {
   bool both_tips_within = false;
   int pcp_correct = 0;        // 0..2 jaws
   double opening_error_deg = 1e9, shaft_angle_error_deg = 1e9;
+  double jaw_px = 0;          // mean true jaw length in the image
 };
 
 ForcepsFrameScore ScoreForcepsFrame(const ForcepsPose& pose, const ForcepsTruth& truth, double tip_tolerance_px = 10.0, double pcp_alpha = 0.5);
@@ -32,6 +34,7 @@ struct ForcepsSequenceFigures {
   int withdrawn_frames = 0, withdrawn_reported_lost = 0;
   std::vector<double> opening_error_deg, shaft_angle_error_deg, tip_error_px, ms_per_frame;
   std::vector<int> reacquisition_frames;  // one per withdrawal that returned; -1 when never re-acquired
+  std::vector<int> reacquisition_joint_frames;
   void Add(const ForcepsSequenceFigures& other);
 };
 

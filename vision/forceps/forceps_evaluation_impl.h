@@ -10,6 +10,7 @@ ForcepsSequenceFigures RunForcepsSequence(const LaparoscopeRenderer& renderer, c
   tracker.reset();
   ForcepsSequenceFigures fig;
   int returned_at = -1;  // first frame back in view after a withdrawal, while not yet re-acquired
+  int joint_returned_at = -1;
   bool was_away = false;
   for (size_t f = 0; f < sequence.size(); ++f) {
     const auto& frame = sequence[f];
@@ -24,7 +25,11 @@ ForcepsSequenceFigures RunForcepsSequence(const LaparoscopeRenderer& renderer, c
       if (pose.status == ForcepsStatus::kLost) ++fig.withdrawn_reported_lost;
     }
     if (frame.away && !frame.truth.any_in_image) was_away = true;
-    if (was_away && frame.truth.all_in_image && returned_at < 0) returned_at = static_cast<int>(f);
+    if (was_away && frame.truth.all_in_image && returned_at < 0) returned_at = joint_returned_at = static_cast<int>(f);
+    if (joint_returned_at >= 0 && score.found && score.joint_error_px <= 0.5 * score.jaw_px) {
+      fig.reacquisition_joint_frames.push_back(static_cast<int>(f) - joint_returned_at);
+      joint_returned_at = -1;
+    }
     if (returned_at >= 0 && score.both_tips_within) {
       fig.reacquisition_frames.push_back(static_cast<int>(f) - returned_at);
       returned_at = -1;
@@ -44,6 +49,7 @@ ForcepsSequenceFigures RunForcepsSequence(const LaparoscopeRenderer& renderer, c
     frame_callback(static_cast<int>(f), rendered, pose, score);
   }
   if (returned_at >= 0) fig.reacquisition_frames.push_back(-1);
+  if (joint_returned_at >= 0) fig.reacquisition_joint_frames.push_back(-1);
   return fig;
 }
 

@@ -35,6 +35,7 @@ ForcepsPriors::Component Fit(const std::vector<Eigen::Vector2d>& x, double weigh
 std::string ForcepsPriorsOptions::Check() const {
   if (!(closed_below_rad > 0 && closed_below_rad < 1.5)) return "closed_below_rad must be in (0, 1.5)";
   if (!(min_sigma > 0 && min_sigma < 1)) return "min_sigma must be in (0, 1)";
+  if (!(outlier_share >= 0 && outlier_share < 1)) return "outlier_share must be in [0, 1)";
   return "";
 }
 
@@ -47,15 +48,17 @@ double ForcepsPriors::RelativeLength(const PartPoints& p) const {
   const double cl = (p.left - p.joint).norm(), cr = (p.right - p.joint).norm();
   if (cl < 1e-6 || cr < 1e-6) return 1e-6;
   const double z = (std::log(cl / cr) - log_ratio_mean) / log_ratio_sigma;
-  return std::exp(-0.5 * z * z);
+  return (1 - outlier_share) * std::exp(-0.5 * z * z) + outlier_share;
 }
 
-double ForcepsPriors::Rotation(const PartPoints& p) const {
+double ForcepsPriors::Shape(const PartPoints& p) const {
   const Eigen::Vector2d theta = PartAngles(p);
   // Peak-normalised per component and weighted by the heavier one, so that the best shape scores 1.
   const double wmax = std::max(closed.weight, open.weight);
-  return (Peak(closed, theta) + Peak(open, theta)) / wmax;
+  return std::min(1.0, (Peak(closed, theta) + Peak(open, theta)) / wmax);
 }
+
+double ForcepsPriors::Rotation(const PartPoints& p) const { return (1 - outlier_share) * Shape(p) + outlier_share; }
 
 ForcepsPriors FitForcepsPriors(const std::vector<PartPoints>& samples, const std::vector<double>& opening_rad,
                                const ForcepsPriorsOptions& options) {
@@ -80,6 +83,7 @@ ForcepsPriors FitForcepsPriors(const std::vector<PartPoints>& samples, const std
   const double n = static_cast<double>(samples.size());
   p.closed = Fit(closed, static_cast<double>(closed.size()) / n, options.min_sigma);
   p.open = Fit(open, static_cast<double>(open.size()) / n, options.min_sigma);
+  p.outlier_share = options.outlier_share;
   return p;
 }
 

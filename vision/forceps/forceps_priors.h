@@ -5,6 +5,7 @@
 //                    Psi_Rot = sum_n w_n exp(-1/2 (theta - mu_n)^T Sigma_n^-1 (theta - mu_n)), n in
 //                    {closed, open}: a two-component Gaussian mixture, each component peak-normalised so that
 //                    the value is a likelihood in [0, 1] usable as a confidence
+// Both are robust: (1 - w) times the above plus w, w the outlier share.
 // The components are fitted on the frames whose true opening is below / above closed_below_rad, as the
 // paper clusters its training samples into closed and open by hand.
 // Thread-safety: a ForcepsPriors is a plain value; its methods are const.
@@ -25,6 +26,9 @@ struct ForcepsPriorsOptions {
   // Floor on the standard deviations, rad and log-ratio: a prior fitted on few samples must not be sharper
   // than the detector's localisation (a few px over jaws of 40-100 px).
   double min_sigma = 0.05;
+  // Share of a uniform outlier component in both priors: a jaw pointing at the camera is foreshortened far
+  // beyond the training spread of the image ratio and angles, and must stay possible, just less likely.
+  double outlier_share = 0.15;
   std::string Check() const;
 };
 
@@ -36,9 +40,11 @@ struct ForcepsPriors {
     Eigen::Matrix2d inverse_covariance = Eigen::Matrix2d::Identity();
   };
   Component closed, open;
+  double outlier_share = 0.0;
 
   double RelativeLength(const PartPoints& p) const;  // (0, 1]
-  double Rotation(const PartPoints& p) const;        // [0, 1]
+  double Rotation(const PartPoints& p) const;        // [w, 1], robust: the CRF's potential
+  double Shape(const PartPoints& p) const;           // [0, 1], without the outlier share: the confidence
 };
 
 // The two angles theta of the rotation prior.

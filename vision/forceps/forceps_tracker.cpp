@@ -46,8 +46,8 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
   const Eigen::Vector2d theta = PartAngles(best->parts);
   pose.image_opening_rad = std::abs(theta[1] - theta[0]);
   pose.opening_rad = pose.image_opening_rad;
-  pose.confidence = best->rotation * best->consistency * (best->unary[0] + best->unary[1] + best->unary[2]) / 3.0;
-  pose.status = best->rotation >= options_.min_rotation && best->consistency >= 1.0 && pose.confidence >= options_.min_confidence
+  pose.confidence = best->shape * best->consistency * (best->unary[0] + best->unary[1] + best->unary[2]) / 3.0;
+  pose.status = best->shape >= options_.min_rotation && best->consistency >= 1.0 && pose.confidence >= options_.min_confidence
                     ? ForcepsStatus::kOk
                     : ForcepsStatus::kLost;
   return pose;
