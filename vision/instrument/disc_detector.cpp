@@ -11,103 +11,12 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "vision/colour/palette_match.h"
+#include "vision/instrument/disc_reading.h"
 #include "vision/instrument/split_roll.h"
 #include "vision/poster/palette.h"
 
 namespace st::vision {
 namespace {
-
-constexpr int kCoverageBins = 36;
-
-// The median of each channel over the brightest quarter of a 4 px grid, by histograms (a frame's
-// thousands of samples in two linear passes; ties at the quarter's threshold taken in scan order).
-cv::Vec3d EstimateWhite(const cv::Mat& bgr) {
-  std::array<int, 766> by_brightness{};
-  int samples = 0;
-  for (int v = 0; v < bgr.rows; v += 4) {
-    const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(v);
-    for (int u = 0; u < bgr.cols; u += 4, ++samples) ++by_brightness[static_cast<size_t>(row[u][0] + row[u][1] + row[u][2])];
-  }
-  const int top = std::max(1, samples / 4);
-  int threshold = 765, above = 0;  // brightness of the quarter's dimmest sample; samples brighter than it
-  while (threshold > 0 && above + by_brightness[static_cast<size_t>(threshold)] < top) above += by_brightness[static_cast<size_t>(threshold--)];
-  int at_threshold = top - above;
-  std::array<std::array<int, 256>, 3> channel{};
-  for (int v = 0; v < bgr.rows; v += 4) {
-    const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(v);
-    for (int u = 0; u < bgr.cols; u += 4) {
-      const int b = row[u][0] + row[u][1] + row[u][2];
-      if (b < threshold || (b == threshold && at_threshold-- <= 0)) continue;
-      for (int k = 0; k < 3; ++k) ++channel[static_cast<size_t>(k)][row[u][k]];
-    }
-  }
-  cv::Vec3d white;
-  for (int k = 0; k < 3; ++k) {
-    int seen = 0, m = 0;
-    while (m < 255 && (seen += channel[static_cast<size_t>(k)][static_cast<size_t>(m)]) <= top / 2) ++m;
-    white[k] = std::max(8, m);
-  }
-  return white;
-}
-
-float Bilinear(const cv::Mat& f, double x, double y) {
-  x = std::clamp(x, 0.0, f.cols - 1.001);
-  y = std::clamp(y, 0.0, f.rows - 1.001);
-  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-  const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
-  const float* r0 = f.ptr<float>(y0);
-  const float* r1 = f.ptr<float>(y0 + 1);
-  return (1 - ay) * ((1 - ax) * r0[x0] + ax * r0[x0 + 1]) + ay * ((1 - ax) * r1[x0] + ax * r1[x0 + 1]);
-}
-
-Eigen::Vector2d RayAt(const cv::Mat& rays, double x, double y) {
-  x = std::clamp(x, 0.0, rays.cols - 1.001);
-  y = std::clamp(y, 0.0, rays.rows - 1.001);
-  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-  const double ax = x - x0, ay = y - y0;
-  auto at = [&](int yy, int xx) {
-    const cv::Vec2f r = rays.at<cv::Vec2f>(yy, xx);
-    return Eigen::Vector2d(r[0], r[1]);
-  };
-  return (1 - ay) * ((1 - ax) * at(y0, x0) + ax * at(y0, x0 + 1)) + ay * ((1 - ax) * at(y0 + 1, x0) + ax * at(y0 + 1, x0 + 1));
-}
-
-// The half-level crossing of the face-to-rim fall along p + t dir, t in px from the contour point.
-std::optional<Eigen::Vector2d> RimEdge(const cv::Mat& value, const Eigen::Vector2d& p, const Eigen::Vector2d& dir,
-                                       const DiscDetectorOptions& o) {
-  // kInside: the contour comes from the 2x subsampled mask, up to 2 px outside the face's true boundary.
-  constexpr double kStep = 0.5, kInside = 4.0;
-  constexpr size_t kRimSamples = 8;  // after the fall, where the rim's darkest value is looked for
-  std::vector<float> prof;
-  prof.reserve(96);
-  size_t fall = 0, end = 0;
-  float face = 0;
-  for (double t = -kInside; t <= o.max_rim_search_px; t += kStep) {
-    const Eigen::Vector2d q = p + t * dir;
-    if (q.x() < 0 || q.y() < 0 || q.x() > value.cols - 1 || q.y() > value.rows - 1) break;
-    prof.push_back(Bilinear(value, q.x(), q.y()));
-    if (prof.size() == 2) {
-      face = std::max(prof[0], prof[1]);
-      if (face < o.min_value) return std::nullopt;
-    }
-    if (prof.size() > 2 && fall == 0 && prof.back() <= 0.5f * face) fall = prof.size() - 1;
-    if (fall > 0 && prof.size() >= fall + kRimSamples) break;
-  }
-  end = prof.size();
-  if (prof.size() < 12 || fall == 0 || fall * kStep > 2 * kInside + 3.0) return std::nullopt;  // no fall near the contour
-  float rim = prof[fall];
-  for (size_t i = fall; i < end; ++i) rim = std::min(rim, prof[i]);
-  if (rim > o.rim_dark_ratio * face) return std::nullopt;
-  const float level = 0.5f * (face + rim);
-  for (size_t i = 1; i < end; ++i) {
-    if (prof[i - 1] >= level && prof[i] < level) {
-      const double t = -kInside + kStep * ((i - 1) + (prof[i - 1] - level) / (prof[i - 1] - prof[i]));
-      return p + t * dir;
-    }
-  }
-  return std::nullopt;
-}
 
 // Distance of a point to an ellipse, approximately: the radial miss in the ellipse's own frame times its
 // smaller semi-axis. The ellipse's trigonometry is computed once, as RANSAC measures every point against it.
@@ -159,9 +68,10 @@ cv::RotatedRect RansacEllipse(const std::vector<cv::Point2f>& pts, double tol) {
   return inliers.size() >= 6 ? cv::fitEllipse(inliers) : best;
 }
 
+// A candidate's colour votes, with a sample of each colour's pixels for the roll.
 struct Votes {
-  std::array<int, kPaletteSize> count{};
-  std::array<std::vector<cv::Point>, kPaletteSize> pixels;  // a sample of each colour's pixels
+  disc::CodeVotes code;
+  std::array<std::vector<cv::Point>, kPaletteSize> pixels;
   int area = 0;
 };
 
@@ -183,6 +93,9 @@ std::string DiscDetectorOptions::Check() const {
   if (!(min_depth_mm > 0 && max_depth_mm > min_depth_mm)) return "need 0 < min_depth_mm < max_depth_mm";
   if (!(confident_stop > 0 && confident_stop <= 1)) return "confident_stop must be in (0, 1]";
   if (!(min_insertion_mm <= 0)) return "min_insertion_mm must not be positive (insertion 0 is the tip at the pivot)";
+  if (track_rays < 16) return "track_rays must be at least 16";
+  if (!(track_window_px > 0)) return "track_window_px must be positive";
+  if (!(track_window_share >= 0 && track_window_share < 1)) return "track_window_share must be in [0, 1)";
   return pose.Check();
 }
 
@@ -217,8 +130,9 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr, const cv::Rect& search_
   if (bgr.type() != CV_8UC3 || bgr.cols != camera_.width || bgr.rows != camera_.height)
     throw std::invalid_argument("disc detector: the frame must be 8-bit BGR of the camera's size");
   const DiscDetectorOptions& o = options_;
-  const cv::Vec3d white = EstimateWhite(bgr);
-  const float gb = static_cast<float>(1.0 / white[0]), gg = static_cast<float>(1.0 / white[1]), gr = static_cast<float>(1.0 / white[2]);
+  const cv::Vec3d white = disc::EstimateWhite(bgr);
+  const disc::BalancedImage balanced(bgr, white, o);
+  const disc::PaletteVoter voter(white, o.max_palette_distance);
   // The searched region, on even coordinates so that it maps onto whole pixels of the coarse grid.
   const cv::Rect image(0, 0, bgr.cols, bgr.rows);
   cv::Rect region = search_px.area() > 0 ? (search_px & image) : image;
@@ -226,27 +140,11 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr, const cv::Rect& search_
   region = cv::Rect(cv::Point(region.x & ~1, region.y & ~1), region.br()) & image;
 
   cv::Mat mask(bgr.size(), CV_8U, cv::Scalar(0));
-  const float min_value = static_cast<float>(o.min_value), min_chroma = static_cast<float>(o.min_chroma);
   for (int v = region.y; v < region.y + region.height; ++v) {
     const cv::Vec3b* in = bgr.ptr<cv::Vec3b>(v);
     std::uint8_t* m = mask.ptr<std::uint8_t>(v);
-    for (int u = region.x; u < region.x + region.width; ++u) {
-      const float b = in[u][0] * gb, g = in[u][1] * gg, r = in[u][2] * gr;
-      const float mx = std::max({b, g, r}), mn = std::min({b, g, r});
-      m[u] = mx > min_value && mx - mn > min_chroma * mx ? 255 : 0;
-    }
+    for (int u = region.x; u < region.x + region.width; ++u) m[u] = balanced.Marker(in[u]) ? 255 : 0;
   }
-  // The balanced value (max channel over white) that the rim profiles read, computed only around a
-  // candidate: its box widened by the rim search.
-  auto value_around = [&](const cv::Rect& roi) {
-    cv::Mat value(roi.size(), CV_32F);
-    for (int v = 0; v < roi.height; ++v) {
-      const cv::Vec3b* in = bgr.ptr<cv::Vec3b>(roi.y + v) + roi.x;
-      float* val = value.ptr<float>(v);
-      for (int u = 0; u < roi.width; ++u) val[u] = std::max({in[u][0] * gb, in[u][1] * gg, in[u][2] * gr});
-    }
-    return value;
-  };
   // Two complementary halves mix to grey along the split line, cutting the disc in two; a closing of
   // 1 px bridges it (the black rim, wider than that at 200 mm, still separates the disc from its surroundings).
   cv::Mat closed;
@@ -273,11 +171,6 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr, const cv::Rect& search_
   std::sort(order.begin(), order.end(), [&](int a, int b) { return stats.at<int>(a, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA); });
   if (order.size() > static_cast<size_t>(o.max_candidates)) order.resize(static_cast<size_t>(o.max_candidates));
 
-  std::array<std::array<double, 3>, kPaletteSize> palette_chroma;
-  for (int i = 0; i < kPaletteSize; ++i) {
-    const auto& rgb = PaletteAt(i).rgb;
-    palette_chroma[static_cast<size_t>(i)] = WhiteBalancedChromaticity(cv::Vec3d(rgb[2], rgb[1], rgb[0]), cv::Vec3d(255, 255, 255));
-  }
   const Eigen::Isometry3d camera_from_trocar = trocar_from_camera_.inverse();
 
   DiscObservation best;
@@ -294,34 +187,18 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr, const cv::Rect& search_
         if (lab[u] != k) continue;
         ++votes.area;
         if (!marker[2 * u]) continue;
-        const cv::Vec3b& px = in[2 * u];
-        const auto c = WhiteBalancedChromaticity(cv::Vec3d(px[0], px[1], px[2]), white);
-        int best_i = -1;
-        double best_d2 = o.max_palette_distance * o.max_palette_distance;
-        for (int i = 0; i < kPaletteSize; ++i) {
-          const auto& p = palette_chroma[static_cast<size_t>(i)];
-          const double d2 = (c[0] - p[0]) * (c[0] - p[0]) + (c[1] - p[1]) * (c[1] - p[1]) + (c[2] - p[2]) * (c[2] - p[2]);
-          if (d2 < best_d2) best_d2 = d2, best_i = i;
-        }
-        if (best_i < 0) continue;
-        ++votes.count[static_cast<size_t>(best_i)];
-        votes.pixels[static_cast<size_t>(best_i)].emplace_back(2 * u, 2 * v);
+        const int colour = voter.Vote(in[2 * u]);
+        if (colour < 0) continue;
+        ++votes.code.count[static_cast<size_t>(colour)];
+        votes.pixels[static_cast<size_t>(colour)].emplace_back(2 * u, 2 * v);
       }
     }
-    std::array<int, kPaletteSize> idx{0, 1, 2, 3, 4, 5};
-    std::sort(idx.begin(), idx.end(), [&](int a, int b) { return votes.count[static_cast<size_t>(a)] > votes.count[static_cast<size_t>(b)]; });
-    const int top = votes.count[static_cast<size_t>(idx[0])], second = votes.count[static_cast<size_t>(idx[1])];
-    const int total = std::accumulate(votes.count.begin(), votes.count.end(), 0);
-    if (top == 0 || top + second < o.min_vote_share * votes.area) continue;
-    const bool two = second >= o.min_second_colour_share * total;
-    const int c0 = two ? std::min(idx[0], idx[1]) : idx[0], c1 = two ? std::max(idx[0], idx[1]) : idx[0];
+    int c0 = -1, c1 = -1, voted = 0;
+    bool two = false;
+    if (!votes.code.Decide(votes.area, o, &c0, &c1, &two, &voted)) continue;
     const std::optional<CatalogInstrument> instrument = catalog_.find(c0, c1);
     if (!instrument) continue;
     const double edge_radius = instrument->marker_radius_mm - o.rim_width_mm;
-    const int pad = static_cast<int>(std::ceil(o.max_rim_search_px)) + 8;
-    const cv::Rect roi = cv::Rect(2 * box.x - pad, 2 * box.y - pad, 2 * box.width + 2 * pad, 2 * box.height + 2 * pad) & cv::Rect(0, 0, bgr.cols, bgr.rows);
-    const cv::Mat value = value_around(roi);
-    const Eigen::Vector2d roi_origin(roi.x, roi.y);
 
     // 3. Rim edge points along rays from the component's centre.
     cv::Mat component = (coarse_labels(box) == k);
@@ -348,9 +225,10 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr, const cv::Rect& search_
         const Eigen::Vector2d d = p - centre;
         if (d.norm() < 3) continue;
         if (p.x() < 1 || p.y() < 1 || p.x() > bgr.cols - 2 || p.y() > bgr.rows - 2) continue;  // cut by the image border
-        if (const auto e = RimEdge(value, p - roi_origin, d.normalized(), o)) {
-          edges_px.push_back(*e + roi_origin);
-          rays.push_back(RayAt(rays_, edges_px.back().x(), edges_px.back().y()));
+        // The contour comes from the 2x subsampled mask, up to 2 px outside the face's true boundary.
+        if (const auto e = disc::RimEdge(balanced, p, d.normalized(), 4.0, o)) {
+          edges_px.push_back(*e);
+          rays.push_back(disc::RayAt(rays_, edges_px.back().x(), edges_px.back().y()));
         }
       }
     };
@@ -387,37 +265,17 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr, const cv::Rect& search_
     }
     if (!fit || fit->rms_px > o.max_rms_px) continue;
 
-    DiscObservation obs;
-    obs.present = true;
+    std::optional<DiscObservation> geometry = disc::GeometryFromFit(*fit, edges_px, *instrument, camera_from_trocar, camera_, o);
+    if (!geometry) continue;
+    DiscObservation& obs = *geometry;
     obs.colour0 = c0;
     obs.colour1 = c1;
-    obs.instrument = instrument;
-    obs.tilt_x_rad = fit->tilt_x_rad;
-    obs.tilt_y_rad = fit->tilt_y_rad;
-    const Eigen::Vector3d u = Eigen::Vector3d(std::tan(fit->tilt_x_rad), std::tan(fit->tilt_y_rad), 1.0).normalized();
-    obs.axis_u_in_trocar = u;
-    obs.tilt_deg = std::acos(std::clamp(u.z(), -1.0, 1.0)) * 180.0 / M_PI;
-    obs.disc_centre_in_trocar = fit->s_mm * u;
-    obs.insertion_mm = instrument->marker_to_tip_mm - fit->s_mm;
-    if (obs.insertion_mm < o.min_insertion_mm) continue;
-    obs.tip_in_trocar = -obs.insertion_mm * u;
     const Eigen::Vector3d c_cam = camera_from_trocar * obs.disc_centre_in_trocar;
-    const Eigen::Vector3d u_cam = camera_from_trocar.linear() * u;
-    obs.disc_centre_px = camera_.project(c_cam);
-    obs.rms_px = fit->rms_px;
-    std::array<bool, kCoverageBins> bins{};
-    for (size_t i = 0; i < rays.size(); ++i) {
-      if (!fit->inlier[i]) continue;
-      const Eigen::Vector2d d = edges_px[i] - obs.disc_centre_px;
-      const int b = static_cast<int>(std::floor((std::atan2(d.y(), d.x()) + M_PI) / (2 * M_PI) * kCoverageBins));
-      bins[static_cast<size_t>(std::clamp(b, 0, kCoverageBins - 1))] = true;
-    }
-    obs.rim_coverage = static_cast<double>(std::count(bins.begin(), bins.end(), true)) / kCoverageBins;
-    if (obs.rim_coverage < o.min_rim_coverage) continue;
+    const Eigen::Vector3d u_cam = camera_from_trocar.linear() * obs.axis_u_in_trocar;
     // 5. Roll from the two halves on the disc plane.
     if (two) {
-      const Eigen::Vector3d x_cam = camera_from_trocar.linear() * Eigen::Vector3d::UnitX();
-      const Eigen::Vector3d e0 = (x_cam - x_cam.dot(u_cam) * u_cam).normalized(), e1 = u_cam.cross(e0);
+      Eigen::Vector3d e0, e1;
+      disc::DiscPlaneBasis(camera_from_trocar, u_cam, &e0, &e1);
       // Angles of the two colours' pixels about the centre on the disc plane (split_roll.h).
       std::vector<SplitPixel> angles;
       for (const int colour : {c0, c1}) {
@@ -435,9 +293,7 @@ DiscObservation DiscDetector::Detect(const cv::Mat& bgr, const cv::Rect& search_
       }
       if (angles.size() >= 20) obs.roll_rad = SplitRoll(angles);
     }
-    const double purity = static_cast<double>(top + (two ? second : 0)) / std::max(1, votes.area);
-    obs.confidence = std::clamp(obs.rim_coverage / 0.7, 0.0, 1.0) * std::clamp(purity, 0.0, 1.0) *
-                     std::exp(-obs.rms_px / std::max(o.max_rms_px, 1e-6));
+    obs.confidence = disc::ReadingConfidence(obs.rim_coverage, static_cast<double>(voted) / std::max(1, votes.area), obs.rms_px, o);
     if (obs.confidence > best.confidence) best = obs;
     if (best.confidence >= o.confident_stop) break;  // the smaller candidates left cannot beat a clear disc
   }

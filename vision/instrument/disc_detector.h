@@ -55,6 +55,12 @@ struct DiscDetectorOptions {
   double confident_stop = 0.6;      // a candidate read with this confidence ends the search (largest first)
   double min_insertion_mm = -120.0; // a tip above the pivot is still inside the cannula (about 100 mm long);
                                     // a fit further out is not an instrument in this port
+  // The tracking read (Refine): the rim is looked for along track_rays radial lines of the rim where the
+  // last reading puts it, from a window inside it of track_window_px plus track_window_share of the rim's
+  // image radius: at 30 Hz a disc inserted at 200 mm/s at 60 mm from the lens grows by a tenth of its radius.
+  int track_rays = 128;
+  double track_window_px = 6.0;
+  double track_window_share = 0.2;
   DiscPoseOptions pose;
   std::string Check() const;
 };
@@ -84,6 +90,12 @@ class DiscDetector {
   // An 8-bit BGR frame of the camera's size (else std::invalid_argument). search_px: where to look for
   // the disc (pixels; empty: the whole frame); the white estimate always reads the whole frame.
   DiscObservation Detect(const cv::Mat& bgr, const cv::Rect& search_px = {}) const;
+  // The tracking read: the disc as `last` (a reading of the previous frame) predicts it, its rim looked for
+  // near the predicted rim and its pose fitted from the last one, its colours read on the fitted disc.
+  // Not present when the rim is not found there, the fit fails a test of Detect, or the code differs
+  // from last's (a new instrument is for Detect to find). Skips Detect's colour segmentation, so it costs a
+  // fraction of it; the same frame contract as Detect.
+  DiscObservation Refine(const cv::Mat& bgr, const DiscObservation& last) const;
   // A square around a reading's disc: its image radius times scale plus margin_px either side of its
   // centre, clipped to the image; empty for an absent reading.
   cv::Rect SearchAround(const DiscObservation& obs, double scale, double margin_px) const;

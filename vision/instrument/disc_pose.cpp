@@ -10,45 +10,51 @@
 namespace st::vision {
 namespace {
 
-struct RimResidual {
-  RimResidual(const Eigen::Vector2d& n, double r, const Eigen::Matrix3d& rot, const Eigen::Vector3d& t, double scale)
-      : n_(n), r_(r), rot_(rot), t_(t), scale_(scale) {}
-  template <typename T>
-  bool operator()(const T* p, T* residual) const {
-    using std::sqrt;
-    using std::tan;
-    const T ux = tan(p[0]), uy = tan(p[1]);
-    const T norm = sqrt(ux * ux + uy * uy + T(1));
-    const Eigen::Matrix<T, 3, 1> u_t(ux / norm, uy / norm, T(1) / norm);
-    const Eigen::Matrix<T, 3, 1> u = rot_.cast<T>() * u_t;
-    const Eigen::Matrix<T, 3, 1> c = rot_.cast<T>() * (u_t * p[2]) + t_.cast<T>();
-    const Eigen::Matrix<T, 3, 1> n(T(n_.x()), T(n_.y()), T(1));
-    const T depth = c.dot(u) / n.dot(u);
-    const Eigen::Matrix<T, 3, 1> q = n * depth - c;
-    residual[0] = (sqrt(q.squaredNorm() + T(1e-12)) - T(r_)) * T(scale_);
-    return true;
+// The disc's axis u and centre c in the camera frame for parameters p (maths at the top of disc_pose.h);
+// rot and t are camera_from_trocar's. Written out by hand: a double matrix times a Jet vector needs no
+// cast of the matrix to Jets.
+template <typename T>
+void AxisAndCentre(const T* p, const Eigen::Matrix3d& rot, const Eigen::Vector3d& t, Eigen::Matrix<T, 3, 1>* u,
+                   Eigen::Matrix<T, 3, 1>* c) {
+  using std::sqrt;
+  using std::tan;
+  const T ux = tan(p[0]), uy = tan(p[1]);
+  const T inv_norm = T(1) / sqrt(ux * ux + uy * uy + T(1));
+  const T u_t[3] = {ux * inv_norm, uy * inv_norm, inv_norm};
+  for (int i = 0; i < 3; ++i) {
+    (*u)[i] = rot(i, 0) * u_t[0] + rot(i, 1) * u_t[1] + rot(i, 2) * u_t[2];
+    (*c)[i] = (*u)[i] * p[2] + t[i];
   }
-  Eigen::Vector2d n_;
-  double r_;
-  Eigen::Matrix3d rot_;
-  Eigen::Vector3d t_;
-  double scale_;
-};
+}
+
+// One rim ray's radial miss, in pixels at the disc's depth.
+template <typename T>
+T RimMiss(const Eigen::Vector2d& n, const Eigen::Matrix<T, 3, 1>& u, const Eigen::Matrix<T, 3, 1>& c, double r, double scale) {
+  using std::sqrt;
+  const T depth = c.dot(u) / (n.x() * u[0] + n.y() * u[1] + u[2]);
+  const T qx = n.x() * depth - c[0], qy = n.y() * depth - c[1], qz = depth - c[2];
+  return (sqrt(qx * qx + qy * qy + qz * qz + T(1e-12)) - T(r)) * T(scale);
+}
 
 // Every used ray's residual in one cost function: one residual block per ray made Ceres spend more time
-// building the problem than solving its three unknowns. The robust loss then goes inside: the residual
+// building the problem than solving its three unknowns, and the axis and centre are computed once per
+// evaluation rather than once per ray. The robust loss then goes inside: the residual
 // sign(r) sqrt(rho(r^2)) with Cauchy's rho(s) = b^2 log(1 + s / b^2) has the same cost, hence the same
 // minimum, as Ceres's per-block CauchyLoss.
 struct RimResiduals {
-  std::vector<RimResidual> rays;
+  std::vector<Eigen::Vector2d> rays;
+  double radius = 0, scale = 0;
+  Eigen::Matrix3d rot;
+  Eigen::Vector3d t;
   double loss_scale = 0;  // 0: plain least squares
   template <typename T>
   bool operator()(const T* p, T* residual) const {
     using std::log;
     using std::sqrt;
+    Eigen::Matrix<T, 3, 1> u, c;
+    AxisAndCentre(p, rot, t, &u, &c);
     for (size_t i = 0; i < rays.size(); ++i) {
-      T r;
-      rays[i](p, &r);
+      T r = RimMiss(rays[i], u, c, radius, scale);
       if (loss_scale > 0) {
         const T b2 = T(loss_scale * loss_scale);
         const T robust = sqrt(b2 * log(T(1) + r * r / b2) + T(1e-18));
@@ -64,8 +70,12 @@ void Solve(const std::vector<Eigen::Vector2d>& rays, const std::vector<bool>& us
            double scale, const DiscPoseOptions& o, double* p, bool robust) {
   auto* functor = new RimResiduals;
   functor->loss_scale = robust ? o.loss_scale_px : 0.0;
+  functor->radius = r;
+  functor->scale = scale;
+  functor->rot = cft.linear();
+  functor->t = cft.translation();
   for (size_t i = 0; i < rays.size(); ++i)
-    if (use[i]) functor->rays.emplace_back(rays[i], r, cft.linear(), cft.translation(), scale);
+    if (use[i]) functor->rays.push_back(rays[i]);
   const int n = static_cast<int>(functor->rays.size());
   ceres::Problem problem;
   problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RimResiduals, ceres::DYNAMIC, 3>(functor, n), nullptr, p);
@@ -112,16 +122,13 @@ std::optional<DiscPoseFit> FitDiscPose(const std::vector<Eigen::Vector2d>& rim_r
   for (size_t i = 0; i < rim_rays.size(); i += stride) use[i] = true;
   Solve(rim_rays, use, edge_radius_mm, camera_from_trocar, scale, options, p, true);
   DiscPoseFit fit;
-  const Eigen::Matrix3d rot = camera_from_trocar.linear();
-  auto residual = [&](size_t i) {
-    RimResidual r(rim_rays[i], edge_radius_mm, rot, camera_from_trocar.translation(), scale);
-    double out = 0;
-    r(p, &out);
-    return out;
-  };
+  Eigen::Vector3d u, c;
+  auto residual = [&](size_t i) { return RimMiss(rim_rays[i], u, c, edge_radius_mm, scale); };
+  AxisAndCentre(p, camera_from_trocar.linear(), camera_from_trocar.translation(), &u, &c);
   for (size_t i = 0; i < rim_rays.size(); ++i) use[i] = std::abs(residual(i)) < options.outlier_px;
   if (std::count(use.begin(), use.end(), true) < 8) return std::nullopt;
   Solve(rim_rays, use, edge_radius_mm, camera_from_trocar, scale, options, p, false);
+  AxisAndCentre(p, camera_from_trocar.linear(), camera_from_trocar.translation(), &u, &c);
   double sum2 = 0;
   fit.inlier.assign(rim_rays.size(), false);
   for (size_t i = 0; i < rim_rays.size(); ++i) {

@@ -17,6 +17,12 @@ DiscTracker::DiscTracker(std::shared_ptr<const DiscDetector> detector, DiscTrack
 }
 
 DiscObservation DiscTracker::Read(const cv::Mat& bgr) {
+  // The rim where the last reading puts it first: a clear reading there is the disc, at a fraction of a
+  // search's cost.
+  if (last_.present) {
+    const DiscObservation refined = detector_->Refine(bgr, last_);
+    if (refined.present && refined.confidence >= detector_->options().confident_stop) return last_ = refined;
+  }
   const cv::Rect search = detector_->SearchAround(last_, options_.search_scale, options_.search_margin_px);
   DiscObservation obs;
   if (search.area() > 0) obs = detector_->Detect(bgr, search);

@@ -1,4 +1,5 @@
-// Reads one port's disc marker frame after frame: each frame is searched first around the last reading
+// Reads one port's disc marker frame after frame: each frame is read first by DiscDetector::Refine from
+// the last reading (the rim where it was, no colour segmentation), then searched around the last reading
 // (at 30 Hz a disc moves a few pixels between frames, and its search square is a fraction of the frame),
 // and the whole frame is searched when that finds no clear disc, so a disc that jumped, appeared or was
 // lost is found as a single DiscDetector::Detect would find it.
