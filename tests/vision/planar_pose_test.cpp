@@ -1,11 +1,14 @@
 // Planar pose: accuracy on synthetic correspondences, the flat-target ambiguity, the motion prior,
 // robustness to outliers and degenerate layouts.
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <array>
 #include <random>
 
 #include "analytics/stats/summary.h"
 #include "vision/geometry/ceiling_pose.h"
 #include "vision/rig/rig.h"
+#include "vision/trocar/cross_edges.h"
 #include "vision/trocar/planar_pose.h"
 
 using namespace st::vision;
@@ -158,4 +161,81 @@ TEST_CASE("too few or collinear points give no pose, not a crash", "[vision][pos
   CHECK(EstimatePlanarPose(line, camera).status != PoseStatus::kOk);
   CHECK_THROWS_AS(EstimatePlanarPose({{{0, 0, 5}, {1, 1}}, {{1, 0, 0}, {2, 1}}, {{0, 1, 0}, {1, 2}}, {{1, 1, 0}, {2, 2}}}, camera),
                   std::invalid_argument);
+}
+
+namespace {
+
+// Twelve silhouette corners of a plus-shaped cross centred at (x, y) on the ceiling: arm half-width w,
+// arm reach L, counter-clockwise in room coordinates.
+std::array<Eigen::Vector3d, 12> PlusCorners(double x, double y, double w, double L) {
+  const double c[12][2] = {{L, -w}, {L, w}, {w, w}, {w, L}, {-w, L}, {-w, w}, {-L, w}, {-L, -w}, {-w, -w}, {-w, -L}, {w, -L}, {w, -w}};
+  std::array<Eigen::Vector3d, 12> out;
+  for (int k = 0; k < 12; ++k) out[static_cast<size_t>(k)] = Eigen::Vector3d(x + c[k][0], y + c[k][1], 0.0);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("corner dilation moves each corner as the silhouette's edges move outwards", "[vision][pose][dilation]") {
+  // A plus shape in pixels dilated by 1 px is the plus with w + 1 and L + 1.
+  const auto a = PlusCorners(100, 80, 5, 20), b = PlusCorners(100, 80, 6, 21);
+  std::array<Eigen::Vector2d, 12> px, grown;
+  for (size_t k = 0; k < 12; ++k) px[k] = a[k].head<2>(), grown[k] = b[k].head<2>();
+  for (const bool reversed : {false, true}) {
+    std::array<Eigen::Vector2d, 12> in = px, want = grown;
+    if (reversed) std::reverse(in.begin(), in.end()), std::reverse(want.begin(), want.end());
+    const auto d = CornerDilation(in);
+    for (size_t k = 0; k < 12; ++k) CHECK((in[k] + d[k] - want[k]).norm() < 1e-9);
+  }
+}
+
+TEST_CASE("a dilated print is not taken for perspective: the shared dilation is estimated", "[vision][pose][dilation]") {
+  // Crosses seen 0.3 px larger all round (ink spread, a blurred outline), from tilted cameras: with the
+  // dilation estimated the pose is as good as from an exact print; without it, scale and tilt take it up.
+  const PinholeCamera camera = StandardCamera();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> depth(1100, 1700), offset(-300, 300), yaw(-M_PI, M_PI), tilt(-0.35, 0.35);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  std::vector<double> with_mm, without_mm, exact_mm;
+  PlanarPoseOptions off;
+  off.dilation_sigma_px = 0;
+  for (int i = 0; i < 40; ++i) {
+    const Eigen::Isometry3d truth = CeilingCamera({offset(rng), offset(rng), depth(rng)}, yaw(rng), tilt(rng), tilt(rng));
+    const Eigen::Isometry3d camera_from_room = truth.inverse();
+    std::vector<PlanarCorrespondence> obs;
+    for (double x = -600; x <= 600; x += 300)
+      for (double y = -450; y <= 450; y += 300) {
+        const auto corners = PlusCorners(x, y, 12, 45);
+        std::array<Eigen::Vector2d, 12> px;
+        bool inside = true;
+        for (size_t k = 0; k < 12; ++k) {
+          px[k] = camera.project(camera_from_room * corners[k]);
+          inside = inside && px[k].x() > 2 && px[k].y() > 2 && px[k].x() < camera.width - 3 && px[k].y() < camera.height - 3;
+        }
+        if (!inside) continue;
+        const auto dilation = CornerDilation(px);
+        const int group = static_cast<int>(obs.size() / 12);
+        for (size_t k = 0; k < 12; ++k)
+          obs.push_back({corners[k], px[k] + 0.3 * dilation[k] + Eigen::Vector2d(noise(rng), noise(rng)), group, dilation[k]});
+      }
+    if (obs.size() < 48) continue;
+    std::vector<PlanarCorrespondence> exact = obs;  // the same noise on an exact print
+    for (auto& p : exact) p.observed_px -= 0.3 * p.dilation_px;
+    const TrocarPose exact_pose = EstimatePlanarPose(exact, camera);
+    REQUIRE(exact_pose.valid());
+    exact_mm.push_back(PositionErrorMm(exact_pose.room_from_camera, truth));
+    const TrocarPose with = EstimatePlanarPose(obs, camera);
+    const TrocarPose without = EstimatePlanarPose(obs, camera, off);
+    REQUIRE(with.valid());
+    REQUIRE(without.valid());
+    with_mm.push_back(PositionErrorMm(with.room_from_camera, truth));
+    without_mm.push_back(PositionErrorMm(without.room_from_camera, truth));
+  }
+  REQUIRE(with_mm.size() >= 20);
+  const double with_median = st::analytics::Median(with_mm), without_median = st::analytics::Median(without_mm);
+  const double exact_median = st::analytics::Median(exact_mm);
+  INFO("position error median, dilation estimated " << with_median << " mm, not estimated " << without_median
+                                                    << " mm, exact print " << exact_median << " mm");
+  CHECK(with_median < 1.1 * exact_median);  // the one more unknown costs next to nothing
+  CHECK(without_median > 1.5 * with_median);
 }

@@ -45,4 +45,10 @@ std::optional<std::array<Eigen::Vector2d, 12>> RefineCrossCorners(const cv::Mat&
                                                                   const std::array<Eigen::Vector2d, 12>& vertices,
                                                                   const CrossEdgeOptions& options = {});
 
+// How each corner of a 12-sided silhouette moves when both its edges move one pixel outwards (a dilated
+// print, PlanarCorrespondence::dilation_px): the b with b.n1 = b.n2 = 1 for the two edges' outward
+// normals, sqrt(2) along the bisector at a right angle, outwards at a convex corner and inwards at a
+// concave one. Zero for a corner whose edges are nearly parallel. Corners in order, either orientation.
+std::array<Eigen::Vector2d, 12> CornerDilation(const std::array<Eigen::Vector2d, 12>& corners);
+
 }  // namespace st::vision

@@ -292,8 +292,10 @@ std::vector<DetectedCross> CrossTarget::TrackCrosses(const cv::Mat& image, const
 std::vector<PlanarCorrespondence> CrossTarget::ToCorrespondences(const std::vector<DetectedCross>& crosses) const {
   std::vector<PlanarCorrespondence> out;
   out.reserve(crosses.size() * 12);
-  for (const auto& c : crosses)
-    for (int k = 0; k < 12; ++k) out.push_back({silhouettes_[c.cross_id][k], c.corners_px[k], c.cross_id});
+  for (const auto& c : crosses) {
+    const auto dilation = CornerDilation(c.corners_px);
+    for (int k = 0; k < 12; ++k) out.push_back({silhouettes_[c.cross_id][k], c.corners_px[k], c.cross_id, dilation[static_cast<size_t>(k)]});
+  }
   return out;
 }
 

@@ -11,8 +11,11 @@
 // Cost: sum_i huber(|r_i|^2) + cauchy(|r_rot|^2 + |r_pos|^2), minimised by Levenberg-Marquardt from
 // each of the two solutions of IPPE (Collins and Bartoli 2014) on undistorted points; a flat target seen
 // at a small angle has two poses that fit nearly as well, so both are refined and compared.
+// Silhouette dilation: one more unknown delta (px) shared by every point, seen at observed - delta b_i
+// (b_i = PlanarCorrespondence::dilation_px), with the prior residual delta sigma_px / sigma_delta.
 // Covariance: (J^T J / sigma^2 + J_prior^T J_prior)^-1 at the optimum, sigma^2 the inlier residual
-// variance, mapped from the angle-axis parameters to a room-frame rotation increment.
+// variance, marginalised over delta, mapped from the angle-axis parameters to a room-frame rotation
+// increment.
 #include "vision/trocar/planar_pose.h"
 
 #include <ceres/ceres.h>
@@ -47,11 +50,12 @@ namespace {
 
 // The reprojection residuals of one group of target points (a cross: 12 points, 24 residuals).
 struct TargetGroupResidual {
-  TargetGroupResidual(std::vector<Eigen::Vector3d> p, std::vector<Eigen::Vector2d> obs, const PinholeCamera* cam)
-      : p_in_room(std::move(p)), observed_px(std::move(obs)), camera(cam) {}
+  TargetGroupResidual(std::vector<Eigen::Vector3d> p, std::vector<Eigen::Vector2d> obs, std::vector<Eigen::Vector2d> dilation,
+                      const PinholeCamera* cam)
+      : p_in_room(std::move(p)), observed_px(std::move(obs)), dilation_px(std::move(dilation)), camera(cam) {}
 
   template <typename T>
-  bool operator()(const T* const angle_axis, const T* const centre_mm, T* residual) const {
+  bool operator()(const T* const angle_axis, const T* const centre_mm, const T* const dilation, T* residual) const {
     T R[9];  // room_from_camera rotation, column-major: R[3 * col + row]
     ceres::AngleAxisToRotationMatrix(angle_axis, R);
     for (std::size_t i = 0; i < p_in_room.size(); ++i) {
@@ -63,21 +67,22 @@ struct TargetGroupResidual {
       if (p_in_camera[2] <= T(1e-6)) return false;  // behind the camera: reject the step
       T px[2];
       camera->project(p_in_camera, px);
-      residual[2 * i] = px[0] - T(observed_px[i].x());
-      residual[2 * i + 1] = px[1] - T(observed_px[i].y());
+      residual[2 * i] = px[0] + dilation[0] * dilation_px[i].x() - T(observed_px[i].x());
+      residual[2 * i + 1] = px[1] + dilation[0] * dilation_px[i].y() - T(observed_px[i].y());
     }
     return true;
   }
 
   static ceres::CostFunction* Create(std::vector<Eigen::Vector3d> p, std::vector<Eigen::Vector2d> obs,
-                                     const PinholeCamera* cam) {
+                                     std::vector<Eigen::Vector2d> dilation, const PinholeCamera* cam) {
     const int residuals = 2 * static_cast<int>(p.size());
-    return new ceres::AutoDiffCostFunction<TargetGroupResidual, ceres::DYNAMIC, 3, 3>(
-        new TargetGroupResidual(std::move(p), std::move(obs), cam), residuals);
+    return new ceres::AutoDiffCostFunction<TargetGroupResidual, ceres::DYNAMIC, 3, 3, 1>(
+        new TargetGroupResidual(std::move(p), std::move(obs), std::move(dilation), cam), residuals);
   }
 
   std::vector<Eigen::Vector3d> p_in_room;
   std::vector<Eigen::Vector2d> observed_px;
+  std::vector<Eigen::Vector2d> dilation_px;
   const PinholeCamera* camera;
 };
 
@@ -134,6 +139,16 @@ struct MotionPriorResidual {
   Eigen::Matrix<double, 6, 6> sqrt_information;
 };
 
+// The prior on the shared silhouette dilation, on the pixel scale of the data terms.
+struct DilationPriorResidual {
+  template <typename T>
+  bool operator()(const T* const dilation, T* residual) const {
+    residual[0] = dilation[0] * T(weight);
+    return true;
+  }
+  double weight;
+};
+
 // d(delta)/d(w): how the room-frame rotation increment moves with the angle-axis parameters at w, by
 // central differences (the closed form is the inverse of SO(3)'s left Jacobian; this is as exact here).
 Eigen::Matrix3d IncrementFromAngleAxis(const double* w) {
@@ -157,6 +172,7 @@ Eigen::Matrix3d IncrementFromAngleAxis(const double* w) {
 struct Candidate {
   double angle_axis[3];
   double centre_mm[3];
+  double dilation_px = 0;
   double cost = 0;        // total, including the prior
   bool ok = false;
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
@@ -181,18 +197,30 @@ void Refine(Candidate& c, const std::vector<PlanarCorrespondence>& points, const
   for (std::size_t i = 0; i < points.size(); ++i)
     groups[points[i].group >= 0 ? points[i].group : -1 - static_cast<int>(i)].push_back(i);
   std::vector<ceres::ResidualBlockId> data_blocks;
+  bool dilated = false;
+  for (const auto& p : points) dilated = dilated || !p.dilation_px.isZero();
+  dilated = dilated && options.dilation_sigma_px > 0;
+  c.dilation_px = 0;
   for (const auto& [id, members] : groups) {
     std::vector<Eigen::Vector3d> p;
-    std::vector<Eigen::Vector2d> obs;
+    std::vector<Eigen::Vector2d> obs, dilation;
     for (const std::size_t i : members) {
       p.push_back(points[i].p_in_room);
       obs.push_back(points[i].observed_px);
+      dilation.push_back(points[i].dilation_px);
     }
     // The Huber threshold on a group's squared norm grows with its size, so that a group of inliers at
     // huber_px each sits at the threshold whatever its size.
     const double a = options.huber_px * std::sqrt(static_cast<double>(members.size()));
-    data_blocks.push_back(problem.AddResidualBlock(TargetGroupResidual::Create(std::move(p), std::move(obs), &camera),
-                                                   new ceres::HuberLoss(a), c.angle_axis, c.centre_mm));
+    data_blocks.push_back(problem.AddResidualBlock(TargetGroupResidual::Create(std::move(p), std::move(obs), std::move(dilation), &camera),
+                                                   new ceres::HuberLoss(a), c.angle_axis, c.centre_mm, &c.dilation_px));
+  }
+  if (dilated) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<DilationPriorResidual, 1, 1>(
+                                 new DilationPriorResidual{options.point_sigma_px / options.dilation_sigma_px}),
+                             nullptr, &c.dilation_px);
+  } else {
+    problem.SetParameterBlockConstant(&c.dilation_px);
   }
   ceres::ResidualBlockId prior_block = nullptr;
   double scale_px_of_prior = 1.0;
@@ -234,31 +262,41 @@ void Refine(Candidate& c, const std::vector<PlanarCorrespondence>& points, const
   c.cost = summary.final_cost;
   c.inliers = inliers;
   c.rms_px = inliers > 0 ? std::sqrt(ss_inliers / inliers) : std::sqrt(ss / std::max<std::size_t>(1, residuals.size() / 2));
-  // J^T J from the sparse Jacobian (rows: residuals, columns: 3 rotation + 3 centre).
-  Eigen::Matrix<double, 6, 6> JtJ = Eigen::Matrix<double, 6, 6>::Zero();
+  // J^T J from the sparse Jacobian (rows: residuals, columns: 3 rotation + 3 centre, then the dilation
+  // unless it is held constant).
+  Eigen::Matrix<double, 7, 7> JtJ = Eigen::Matrix<double, 7, 7>::Zero();
   for (int r = 0; r < jacobian.num_rows; ++r) {
-    Eigen::Matrix<double, 6, 1> row = Eigen::Matrix<double, 6, 1>::Zero();
-    for (int k = jacobian.rows[r]; k < jacobian.rows[r + 1]; ++k) row[jacobian.cols[k]] = jacobian.values[k];
+    Eigen::Matrix<double, 7, 1> row = Eigen::Matrix<double, 7, 1>::Zero();
+    for (int k = jacobian.rows[r]; k < jacobian.rows[r + 1]; ++k)
+      if (jacobian.cols[k] < 7) row[jacobian.cols[k]] = jacobian.values[k];
     JtJ += row * row.transpose();
   }
-  const int dof = std::max(1, 2 * static_cast<int>(points.size()) - 6);
+  const int dof = std::max(1, 2 * static_cast<int>(points.size()) - 6 - (dilated ? 1 : 0));
   const double sigma2 = std::max(ss_inliers, 1e-12) / dof;
-  Eigen::Matrix<double, 6, 6> information = JtJ / sigma2;
+  Eigen::Matrix<double, 7, 7> information = JtJ / sigma2;
+  if (dilated) {
+    information(6, 6) += 1.0 / (options.dilation_sigma_px * options.dilation_sigma_px);
+  } else {
+    information.row(6).setZero();
+    information.col(6).setZero();
+    information(6, 6) = 1.0;  // a constant dilation: the pose's marginal is its own block
+  }
   if (prior_block) {
     eval.residual_blocks = {prior_block};
     if (!problem.Evaluate(eval, nullptr, &residuals, nullptr, &jacobian)) return;
     for (int r = 0; r < jacobian.num_rows; ++r) {
       Eigen::Matrix<double, 6, 1> row = Eigen::Matrix<double, 6, 1>::Zero();
-      for (int k = jacobian.rows[r]; k < jacobian.rows[r + 1]; ++k) row[jacobian.cols[k]] = jacobian.values[k];
-      information += row * row.transpose() / (scale_px_of_prior * scale_px_of_prior);
+      for (int k = jacobian.rows[r]; k < jacobian.rows[r + 1]; ++k)
+        if (jacobian.cols[k] < 6) row[jacobian.cols[k]] = jacobian.values[k];
+      information.topLeftCorner<6, 6>() += row * row.transpose() / (scale_px_of_prior * scale_px_of_prior);
     }
   }
-  Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(information);
-  if (lu.rank() < 6) return;
+  Eigen::FullPivLU<Eigen::Matrix<double, 7, 7>> lu(information);
+  if (lu.rank() < 7) return;
   // From the angle-axis parameters to the room-frame increment of TrocarPose::covariance.
   Eigen::Matrix<double, 6, 6> B = Eigen::Matrix<double, 6, 6>::Identity();
   B.topLeftCorner<3, 3>() = IncrementFromAngleAxis(c.angle_axis);
-  c.covariance = B * lu.inverse() * B.transpose();
+  c.covariance = B * lu.inverse().topLeftCorner<6, 6>() * B.transpose();
   c.ok = true;
 }
 

@@ -19,6 +19,12 @@ struct PlanarCorrespondence {
   // a whole, since what goes wrong (a misread code, an occluder) goes wrong for the whole feature. -1 puts
   // the point in a group of its own.
   int group = -1;
+  // How the observed point moves, pixels, when its feature's silhouette is seen one pixel larger all
+  // round; zero for a point without one (an ArUco corner). A printed silhouette is seen dilated by ink
+  // spread and by the blur of its thin dark outline against the colour inside; the corners of a cross
+  // move by this apart, and convex and concave corners move in opposite directions, which a pose cannot
+  // mimic, so the solve estimates one dilation shared by every point instead of taking it for perspective.
+  Eigen::Vector2d dilation_px = Eigen::Vector2d::Zero();
 };
 
 // Where the previous frames say the camera should be now, and how far it may plausibly have moved.
@@ -50,6 +56,10 @@ struct PlanarPoseOptions {
   // Points whose final residual is above this are not inliers (they still enter the robust fit).
   double inlier_px = 3.0;
   int max_iterations = 25;
+  // 1-sigma prior on the shared silhouette dilation (PlanarCorrespondence::dilation_px), pixels: blur
+  // against a ~1.5 px outline shifts an edge by a few hundredths of a pixel, ink spread by up to a few
+  // tenths. 0 turns the estimate off.
+  double dilation_sigma_px = 0.5;
   // With a motion prior the solve starts from the predicted pose; the two flat-target solutions (IPPE)
   // are tried as well only when there are fewer points than this, where a flip is plausible.
   int ambiguity_check_below_points = 40;
