@@ -6,8 +6,8 @@
 // of the circle's radius there is the line along which the face-to-rim fall is searched, by the same
 // profile test as Detect's, from a window inside the predicted rim. The pose is fitted from the last one
 // (FitDiscPose, robust then least squares), and the colours are read at a polar grid of points on the
-// fitted disc: four rings, each rotated by a quarter of the angular step, so that the split line's
-// angle is resolved to a quarter of that step.
+// fitted disc: three rings, each rotated by a third of the angular step, so that the split line's
+// angle is resolved to a third of that step.
 #include <cmath>
 
 #include "vision/instrument/disc_detector.h"
@@ -70,7 +70,7 @@ DiscObservation DiscDetector::Refine(const cv::Mat& bgr, const DiscObservation& 
   const Eigen::Vector3d u = camera_from_trocar.linear() * obs.axis_u_in_trocar;
   disc::DiscPlaneBasis(camera_from_trocar, u, &e0, &e1);
   const disc::PaletteVoter voter(white, o.max_palette_distance);
-  constexpr int kRings = 4, kPerRing = 180;
+  constexpr int kRings = 3, kPerRing = 120;
   constexpr double kInner = 0.25, kOuter = 0.85;  // of the face's radius: clear of the shaft's root and the rim
   disc::CodeVotes votes;
   std::vector<std::pair<double, int>> voted;  // angle on the disc plane, colour
@@ -79,7 +79,7 @@ DiscObservation DiscDetector::Refine(const cv::Mat& bgr, const DiscObservation& 
   for (int ring = 0; ring < kRings; ++ring) {
     const double rho = edge_radius * (kInner + (kOuter - kInner) * ring / (kRings - 1));
     for (int k = 0; k < kPerRing; ++k) {
-      const double a = 2 * M_PI * (k + 0.25 * ring) / kPerRing;
+      const double a = 2 * M_PI * (k + static_cast<double>(ring) / kRings) / kPerRing;
       const Eigen::Vector3d point = centre + rho * (std::cos(a) * e0 + std::sin(a) * e1);
       if (point.z() < 1) continue;
       const Eigen::Vector2d px = camera_.project(point);
