@@ -3,10 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include <cstdio>
-
-#include "vision/disc_scenes.h"
 #include <memory>
 
+#include "vision/disc_scenes.h"
 #include "vision/instrument/disc_detector.h"
 #include "vision/instrument/disc_tracker.h"
 #include "vision/render/trocar_motion.h"
