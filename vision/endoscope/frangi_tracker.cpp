@@ -59,14 +59,16 @@ std::vector<ShaftFit> FrangiTracker::detect(const cv::Mat& bgr, const std::vecto
   const int ff = std::max(rf, Factor(bgr.cols, options_.frangi_width_px));
   cv::Mat small;
   if (rf > 1) {
-    cv::resize(bgr, small, cv::Size(bgr.cols / rf, bgr.rows / rf), 0, 0, cv::INTER_AREA);
+    cv::resize(bgr, small_, cv::Size(bgr.cols / rf, bgr.rows / rf), 0, 0, cv::INTER_AREA);
+    small = small_;
   } else {
     small = bgr;
   }
-  const ShaftRegionResult regions = ExtractShaftRegions(small, options_.regions);
+  const ShaftRegionResult& regions = ExtractShaftRegions(small, options_.regions, workspace_);
   cv::Mat chroma_f;
   if (ff > rf) {
-    cv::resize(regions.chroma, chroma_f, cv::Size(bgr.cols / ff, bgr.rows / ff), 0, 0, cv::INTER_AREA);
+    cv::resize(regions.chroma, chroma_frangi_, cv::Size(bgr.cols / ff, bgr.rows / ff), 0, 0, cv::INTER_AREA);
+    chroma_f = chroma_frangi_;
   } else {
     chroma_f = regions.chroma;
   }

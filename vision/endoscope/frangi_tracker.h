@@ -7,7 +7,8 @@
 // Image reduction follows the paper's ratios relative to its 720-pixel-wide video: regions on an image
 // about region_width_px wide, the Frangi filter on one about frangi_width_px wide (integer factors).
 //
-// Thread-safety: a FrangiTracker holds the previous frame's tracks; use one per stream, from one thread.
+// Thread-safety: a FrangiTracker holds the previous frame's tracks and the image buffers it reuses from
+// frame to frame (also in detect()); use one per stream, from one thread.
 #pragma once
 #include <optional>
 #include <string>
@@ -80,6 +81,9 @@ class FrangiTracker final : public EndoscopeTracker {
     int misses;
   };
   FrangiTrackerOptions options_;
+  // Reused images (see ShaftRegionWorkspace): buffers only, no state between frames.
+  mutable ShaftRegionWorkspace workspace_;
+  mutable cv::Mat small_, chroma_frangi_;
   std::vector<Track> tracks_;
   int next_id_ = 0;
 };

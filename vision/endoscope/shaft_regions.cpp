@@ -6,6 +6,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "vision/endoscope/chamfer_distance.h"
+
 namespace st::vision {
 
 std::string ShaftRegionOptions::Check() const {
@@ -35,9 +37,14 @@ cv::Mat ChromaImage(const cv::Mat& bgr) {
 
 void ChromaAndSaturation(const cv::Mat& bgr, double saturation_scale, double min_lightness, cv::Mat& chroma,
                          cv::Mat* saturation8) {
+  cv::Mat lab;
+  ChromaAndSaturation(bgr, saturation_scale, min_lightness, lab, chroma, saturation8);
+}
+
+void ChromaAndSaturation(const cv::Mat& bgr, double saturation_scale, double min_lightness, cv::Mat& lab, cv::Mat& chroma,
+                         cv::Mat* saturation8) {
   if (bgr.empty() || bgr.type() != CV_8UC3) throw std::invalid_argument("ChromaImage needs an 8-bit BGR image");
   if (!(saturation_scale > 0) || !(min_lightness > 0)) throw std::invalid_argument("ChromaAndSaturation: scale and lightness must be positive");
-  cv::Mat lab;
   cv::cvtColor(bgr, lab, cv::COLOR_BGR2Lab);  // 8-bit: L scaled by 255/100, a and b offset by 128, unit scale
   // Squared chroma per pixel, then one vectorised square root over the image (a per-pixel std::sqrt
   // does not vectorise and was half the cost of this function).
@@ -100,18 +107,18 @@ int OtsuOfHistogram(const std::vector<double>& hist, int end) {
 // Boxes of the shaft-like cores of one mask (see the header), appended to regions unless already there.
 // mask and grey may be a window of the image at origin; image_size is the whole image's.
 void AddShaftBoxes(const cv::Mat& mask, const cv::Mat& grey, cv::Point origin, cv::Size image_size, const cv::Rect& view,
-                   const ShaftRegionOptions& options, std::vector<ShaftRegion>& regions) {
+                   const ShaftRegionOptions& options, ChamferDistance& dist, std::vector<ShaftRegion>& regions) {
   const cv::Rect fov(view.x - origin.x, view.y - origin.y, view.width, view.height);
   // Distance transform, then keep the cores farther than split_distance from the background, then a
   // cross erosion: thin bridges between a shaft and a shadow or another tool disappear. Each level splits
   // harder; a box found at several levels is kept once (the shallowest level, the least thinned).
-  cv::Mat dist;
-  cv::distanceTransform(mask, dist, cv::DIST_L2, 3);
+  dist.compute(mask);
   const double diagonal = std::hypot(image_size.width, image_size.height);
   const cv::Mat cross = cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3));
   for (const double level : options.split_levels) {
     const double split_px = level * options.split_distance_fraction * image_size.width;
-    cv::Mat cores = dist > split_px;
+    cv::Mat cores;
+    dist.farther_than(split_px, cores);
     cv::erode(cores, cores, cross);
     std::vector<std::vector<cv::Point>> contours;
     cv::findContours(cores, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
@@ -164,7 +171,7 @@ void AddShaftBoxes(const cv::Mat& mask, const cv::Mat& grey, cv::Point origin, c
 // A large region mixing a dark shaft with a shadow or the dark rim of the view: its own chroma
 // histogram separates them (the shaft is the greyer part), so Otsu again inside it, recursively.
 void SplitLocally(const cv::Mat& mask, const cv::Mat& chroma8, const cv::Mat& grey, const cv::Rect& fov, int t,
-                  const ShaftRegionOptions& options, int depth, std::vector<ShaftRegion>& regions) {
+                  const ShaftRegionOptions& options, int depth, ChamferDistance& dist, std::vector<ShaftRegion>& regions) {
   if (depth <= 0) return;
   std::vector<std::vector<cv::Point>> components;
   cv::findContours(mask.clone(), components, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
@@ -194,22 +201,22 @@ void SplitLocally(const cv::Mat& mask, const cv::Mat& chroma8, const cv::Mat& gr
     if (gt > 0) {
       cv::Mat dark = grey_w <= gt;
       cv::bitwise_and(dark, region, dark);
-      AddShaftBoxes(dark, grey_w, bounds.tl(), mask.size(), fov, options, regions);
+      AddShaftBoxes(dark, grey_w, bounds.tl(), mask.size(), fov, options, dist, regions);
     }
     const int lt = OtsuOfHistogram(local, t + 1);
     if (lt <= 0 || lt >= t) continue;
     cv::Mat sub = cv::Mat::zeros(mask.size(), CV_8U);
     cv::Mat sub_w = sub(bounds);
     cv::bitwise_and(chroma_w <= lt, region, sub_w);
-    AddShaftBoxes(sub_w, grey_w, bounds.tl(), mask.size(), fov, options, regions);
-    SplitLocally(sub, chroma8, grey, fov, lt, options, depth - 1, regions);
+    AddShaftBoxes(sub_w, grey_w, bounds.tl(), mask.size(), fov, options, dist, regions);
+    SplitLocally(sub, chroma8, grey, fov, lt, options, depth - 1, dist, regions);
   }
 }
 
 // Otsu's low class of an 8-bit feature inside the view, re-applied to the low class (at most twice) while
 // it covers more than max_tool_fraction of the view. Returns the mask (CV_8U, image size).
-cv::Mat LowClassMask(const cv::Mat& feature8, const cv::Rect& fov, const ShaftRegionOptions& options, int& rounds,
-                     double& threshold) {
+void LowClassMask(const cv::Mat& feature8, const cv::Rect& fov, const ShaftRegionOptions& options, int& rounds,
+                  double& threshold, cv::Mat& mask) {
   std::vector<double> hist(256, 0.0);
   for (int y = fov.y; y < fov.y + fov.height; ++y) {
     const uchar* p = feature8.ptr<uchar>(y);
@@ -225,11 +232,10 @@ cv::Mat LowClassMask(const cv::Mat& feature8, const cv::Rect& fov, const ShaftRe
     end = t + 1;
   }
   threshold = t;
-  cv::Mat inside;
+  mask.create(feature8.size(), CV_8U);
+  mask.setTo(0);
+  cv::Mat inside = mask(fov);
   cv::threshold(feature8(fov), inside, t, 255, cv::THRESH_BINARY_INV);
-  cv::Mat mask = cv::Mat::zeros(feature8.size(), CV_8U);
-  inside.copyTo(mask(fov));
-  return mask;
 }
 
 }  // namespace
@@ -250,23 +256,29 @@ cv::Rect FieldOfView(const cv::Mat& grey, const ShaftRegionOptions& o) {
 }
 
 ShaftRegionResult ExtractShaftRegions(const cv::Mat& bgr, const ShaftRegionOptions& options) {
+  ShaftRegionWorkspace workspace;
+  return ExtractShaftRegions(bgr, options, workspace);
+}
+
+const ShaftRegionResult& ExtractShaftRegions(const cv::Mat& bgr, const ShaftRegionOptions& options,
+                                             ShaftRegionWorkspace& ws) {
   if (const std::string err = options.Check(); !err.empty()) throw std::invalid_argument("ShaftRegionOptions: " + err);
-  ShaftRegionResult out;
-  cv::Mat saturation8;
-  ChromaAndSaturation(bgr, options.saturation_scale, options.saturation_min_lightness, out.chroma,
-                      options.saturation_boxes ? &saturation8 : nullptr);
-  cv::Mat grey;
-  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  ShaftRegionResult& out = ws.result;
+  out.regions.clear();
+  ChromaAndSaturation(bgr, options.saturation_scale, options.saturation_min_lightness, ws.lab, out.chroma,
+                      options.saturation_boxes ? &ws.saturation8 : nullptr);
+  cv::cvtColor(bgr, ws.grey, cv::COLOR_BGR2GRAY);
+  const cv::Mat& grey = ws.grey;
   out.field_of_view = FieldOfView(grey, options);
   const cv::Rect fov = out.field_of_view;
 
   // Otsu inside the field of view on an 8-bit chroma (x2 keeps the resolution: chroma rarely exceeds 127).
-  cv::Mat chroma8;
-  out.chroma.convertTo(chroma8, CV_8U, 2.0);
-  out.tool_mask = LowClassMask(chroma8, fov, options, out.otsu_rounds, out.otsu_chroma);
+  out.chroma.convertTo(ws.chroma8, CV_8U, 2.0);
+  LowClassMask(ws.chroma8, fov, options, out.otsu_rounds, out.otsu_chroma, out.tool_mask);
   out.otsu_chroma /= 2.0;
-  AddShaftBoxes(out.tool_mask, grey, cv::Point(0, 0), bgr.size(), fov, options, out.regions);
-  SplitLocally(out.tool_mask, chroma8, grey, fov, static_cast<int>(2 * out.otsu_chroma), options, options.local_split_depth, out.regions);
+  AddShaftBoxes(out.tool_mask, grey, cv::Point(0, 0), bgr.size(), fov, options, ws.distance, out.regions);
+  SplitLocally(out.tool_mask, ws.chroma8, grey, fov, static_cast<int>(2 * out.otsu_chroma), options, options.local_split_depth,
+               ws.distance, out.regions);
   if (options.saturation_boxes) {
     // Boxes of the low-saturation class too: a shadow keeps the tissue's hue and saturation while its
     // chroma falls with its lightness, so a black shaft in shadow separates from it here and not in
@@ -274,9 +286,10 @@ ShaftRegionResult ExtractShaftRegions(const cv::Mat& bgr, const ShaftRegionOptio
     // steadier one.
     double t_sat = 0;
     int rounds = 0;
-    const cv::Mat sat_mask = LowClassMask(saturation8, fov, options, rounds, t_sat);
-    AddShaftBoxes(sat_mask, grey, cv::Point(0, 0), bgr.size(), fov, options, out.regions);
-    SplitLocally(sat_mask, saturation8, grey, fov, static_cast<int>(t_sat), options, options.local_split_depth, out.regions);
+    LowClassMask(ws.saturation8, fov, options, rounds, t_sat, ws.saturation_mask);
+    AddShaftBoxes(ws.saturation_mask, grey, cv::Point(0, 0), bgr.size(), fov, options, ws.distance, out.regions);
+    SplitLocally(ws.saturation_mask, ws.saturation8, grey, fov, static_cast<int>(t_sat), options, options.local_split_depth,
+                 ws.distance, out.regions);
   }
   std::sort(out.regions.begin(), out.regions.end(),
             [](const ShaftRegion& a, const ShaftRegion& b) { return a.area_px > b.area_px; });

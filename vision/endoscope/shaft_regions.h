@@ -11,6 +11,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "vision/endoscope/chamfer_distance.h"
+
 namespace st::vision {
 
 struct ShaftRegionOptions {
@@ -84,16 +86,32 @@ struct ShaftRegionResult {
   std::vector<ShaftRegion> regions;
 };
 
+// The images the region stage builds per frame, kept for the next frame. On the shared virtualised
+// machine the page faults of a dozen fresh images of a few hundred kB each (the allocator returns them
+// to the system between frames) cost about a third of the stage; reused, they cost nothing.
+// Thread-safety: one workspace per thread (a tracker owns one).
+struct ShaftRegionWorkspace {
+  ShaftRegionResult result;
+  cv::Mat lab, grey, chroma8, saturation8, saturation_mask;
+  ChamferDistance distance;
+};
+
 // Chroma of a BGR 8-bit image (CV_32F, CIELab units).
 cv::Mat ChromaImage(const cv::Mat& bgr);
 // The chroma and, when saturation8 is given, the CIELab saturation C / max(L*, min_lightness) coded as
 // 8-bit saturation_scale * s, from one Lab conversion.
 void ChromaAndSaturation(const cv::Mat& bgr, double saturation_scale, double min_lightness, cv::Mat& chroma,
                          cv::Mat* saturation8);
+// The same with the Lab image in a buffer the caller keeps.
+void ChromaAndSaturation(const cv::Mat& bgr, double saturation_scale, double min_lightness, cv::Mat& lab, cv::Mat& chroma,
+                         cv::Mat* saturation8);
 // The image without uniform dark rows/columns at its borders.
 cv::Rect FieldOfView(const cv::Mat& grey, const ShaftRegionOptions& options);
 
 // bgr: CV_8UC3. Throws std::invalid_argument for another type or bad options.
 ShaftRegionResult ExtractShaftRegions(const cv::Mat& bgr, const ShaftRegionOptions& options);
+// The same into workspace.result (returned; valid until the next call with this workspace).
+const ShaftRegionResult& ExtractShaftRegions(const cv::Mat& bgr, const ShaftRegionOptions& options,
+                                             ShaftRegionWorkspace& workspace);
 
 }  // namespace st::vision
