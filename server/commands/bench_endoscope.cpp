@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -25,6 +26,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+// The real frames benchmarked when --data is not given (the working directory is a worktree of /work).
+const fs::path kDefaultRealFrames = "../shared/data/lap-tool-tracking";
 constexpr double kPi = 3.14159265358979323846;
 
 // Two shafts sweeping over tissue, as seen by camera; the right channel when right_from_left is given.
@@ -79,55 +82,72 @@ Rate Fps(int frames, int repeats, Fn&& fn) {
 int BenchEndoscope(const std::vector<std::string>& argv) {
   st::cli::Args args("smart-trocar bench endoscope [--frames N] [--repeats R] [--data DIR]",
                      "Single-thread frame rates (cv::setNumThreads(1)) of the monocular Frangi tracker at 720x576 "
-                     "and the stereo tip tracker at 2x640x480 on drawn scenes of two shafts over tissue (or, with "
-                     "--data, the frames of DIR/frames/*.png resized to 720x576 for the monocular figure), each "
+                     "and the stereo tip tracker at 2x640x480 on drawn scenes of two shafts over tissue, and the monocular "
+                     "tracker on real frames (monocular_real: DIR/frames/*.png of --data, else "
+                     "../shared/data/lap-tool-tracking when present, resized to 720x576), each "
                      "with a baseline on the same frames and its ratio. fps is by the wall clock, cpu_fps by the "
                      "thread's CPU time (what the tracker costs when the machine is shared); meets_target compares "
                      "cpu_fps. Targets: 100 fps monocular, 60 fps stereo. Prints JSON.");
   args.option("frames", "N", "distinct frames per run", "60")
       .option("repeats", "R", "passes over the frames", "3")
-      .option("data", "DIR", "real frames for the monocular figure (DIR/frames/*.png)");
+      .option("data", "DIR", "real frames for monocular_real (DIR/frames/*.png)");
   args.parse(argv);
   const int n = static_cast<int>(args.get_int("frames"));
   const int repeats = static_cast<int>(args.get_int("repeats"));
   if (n < 1 || repeats < 1) throw st::cli::UsageError("--frames and --repeats must be at least 1");
   cv::setNumThreads(1);
 
-  // Monocular.
+  // Monocular: drawn frames, and real ones (resized to 720x576) when there are any.
   const auto mono_camera = st::vision::PinholeCamera::FromFieldOfView(720, 576, 70.0 * kPi / 180.0);
-  std::vector<cv::Mat> mono;
-  std::string source = "drawn";
-  if (const auto data = args.get_optional("data")) {
+  auto monocular = [&](const std::vector<cv::Mat>& mono, const std::string& source) {
+    const int mono_n = static_cast<int>(mono.size());
+    st::vision::FrangiTrackerOptions mono_options;
+    mono_options.camera = mono_camera;
+    st::vision::FrangiTracker frangi(mono_options);
+    size_t found = 0;
+    const Rate mono_fps = Fps(mono_n, repeats, [&](int i) { found += frangi.track(mono[static_cast<size_t>(i)]).instruments.size(); });
+    const Rate canny_fps = Fps(mono_n, repeats, [&](int i) {
+      cv::Mat grey, edges;
+      cv::cvtColor(mono[static_cast<size_t>(i)], grey, cv::COLOR_BGR2GRAY);
+      cv::Canny(grey, edges, 30, 90);
+      std::vector<cv::Vec4i> lines;
+      cv::HoughLinesP(edges, lines, 1, kPi / 180, 60, 60, 10);
+    });
+    return nlohmann::ordered_json{{"size", "720x576"},        {"source", source},
+                                  {"frames", mono_n * repeats}, {"fps", mono_fps.wall_fps}, {"cpu_fps", mono_fps.cpu_fps},
+                                  {"instruments_per_frame", static_cast<double>(found) / (mono_n * repeats)},
+                                  {"baseline", "canny+houghlinesp"}, {"baseline_fps", canny_fps.wall_fps},
+                                  {"baseline_cpu_fps", canny_fps.cpu_fps},
+                                  {"ratio_to_baseline", canny_fps.cpu_fps > 0 ? mono_fps.cpu_fps / canny_fps.cpu_fps : 0.0},
+                                  {"target_fps", 100},     {"meets_target", mono_fps.cpu_fps >= 100}};
+  };
+  nlohmann::ordered_json out;
+  out["threads"] = 1;
+  out["monocular"] = monocular(DrawnFrames(mono_camera, n, nullptr), "drawn");
+  // Real frames: --data, else the annotated laparoscopic sequence of ../shared/data when present.
+  std::optional<fs::path> data;
+  if (const auto given = args.get_optional("data")) {
+    data = *given;
+  } else if (fs::is_directory(kDefaultRealFrames / "frames")) {
+    data = kDefaultRealFrames;
+  }
+  if (data) {
     std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(fs::path(*data) / "frames")) {
+    for (const auto& e : fs::directory_iterator(*data / "frames")) {
       if (e.path().extension() == ".png") files.push_back(e.path());
     }
     std::sort(files.begin(), files.end());
+    std::vector<cv::Mat> real;
     for (const auto& f : files) {
-      if (static_cast<int>(mono.size()) >= n) break;
+      if (static_cast<int>(real.size()) >= n) break;
       cv::Mat image = cv::imread(f.string(), cv::IMREAD_COLOR);
       if (image.empty()) throw std::invalid_argument("cannot read " + f.string());
       cv::resize(image, image, cv::Size(720, 576), 0, 0, cv::INTER_LINEAR);
-      mono.push_back(image);
+      real.push_back(image);
     }
-    if (mono.empty()) throw std::invalid_argument("no PNG frames in " + (fs::path(*data) / "frames").string());
-    source = *data;
-  } else {
-    mono = DrawnFrames(mono_camera, n, nullptr);
+    if (real.empty()) throw std::invalid_argument("no PNG frames in " + (*data / "frames").string());
+    out["monocular_real"] = monocular(real, data->string());
   }
-  const int mono_n = static_cast<int>(mono.size());
-  st::vision::FrangiTrackerOptions mono_options;
-  mono_options.camera = mono_camera;
-  st::vision::FrangiTracker frangi(mono_options);
-  size_t found = 0;
-  const Rate mono_fps = Fps(mono_n, repeats, [&](int i) { found += frangi.track(mono[static_cast<size_t>(i)]).instruments.size(); });
-  const Rate canny_fps = Fps(mono_n, repeats, [&](int i) {
-    cv::Mat grey, edges;
-    cv::cvtColor(mono[static_cast<size_t>(i)], grey, cv::COLOR_BGR2GRAY);
-    cv::Canny(grey, edges, 30, 90);
-    std::vector<cv::Vec4i> lines;
-    cv::HoughLinesP(edges, lines, 1, kPi / 180, 60, 60, 10);
-  });
 
   // Stereo.
   st::vision::StereoCamera stereo;
@@ -149,15 +169,6 @@ int BenchEndoscope(const std::vector<std::string>& argv) {
     bm->compute(gl, gr, disparity);
   });
 
-  nlohmann::ordered_json out;
-  out["threads"] = 1;
-  out["monocular"] = {{"size", "720x576"},        {"source", source},
-                      {"frames", mono_n * repeats}, {"fps", mono_fps.wall_fps}, {"cpu_fps", mono_fps.cpu_fps},
-                      {"instruments_per_frame", static_cast<double>(found) / (mono_n * repeats)},
-                      {"baseline", "canny+houghlinesp"}, {"baseline_fps", canny_fps.wall_fps},
-                      {"baseline_cpu_fps", canny_fps.cpu_fps},
-                      {"ratio_to_baseline", canny_fps.cpu_fps > 0 ? mono_fps.cpu_fps / canny_fps.cpu_fps : 0.0},
-                      {"target_fps", 100},     {"meets_target", mono_fps.cpu_fps >= 100}};
   out["stereo"] = {{"size", "2x640x480"},        {"source", "drawn"},
                    {"frames", n * repeats},        {"fps", stereo_fps.wall_fps}, {"cpu_fps", stereo_fps.cpu_fps},
                    {"instruments_per_frame", static_cast<double>(stereo_found) / (n * repeats)},
