@@ -31,6 +31,7 @@ std::string FrangiTrackerOptions::Check() const {
   if (max_instruments < 1) return "max_instruments must be at least 1";
   if (auto e = refine.Check(); !e.empty()) return "refine: " + e;
   if (max_misses < 0) return "max_misses must not be negative";
+  if (!(continue_confidence_fraction > 0 && continue_confidence_fraction <= 1)) return "continue_confidence_fraction must be in (0, 1]";
   if (!(max_turn_deg > 0)) return "max_turn_deg must be positive";
   if (!(max_jump_fraction > 0)) return "max_jump_fraction must be positive";
   if (!(shaft_radius_mm > 0)) return "shaft_radius_mm must be positive";
@@ -106,6 +107,8 @@ std::vector<ShaftFit> FrangiTracker::detect(const cv::Mat& bgr, const std::vecto
     }
   }
 
+  ShaftLineOptions lines = options_.lines;
+  lines.min_confidence *= options_.continue_confidence_fraction;
   std::vector<ShaftFit> fits;
   for (const cv::RotatedRect& box : boxes) {
     // c = 0.5 max S over the widened box, as the paper filters inside each box.
@@ -115,7 +118,7 @@ std::vector<ShaftFit> FrangiTracker::detect(const cv::Mat& bgr, const std::vecto
     const cv::Rect r = wide.boundingRect();
     const cv::Rect roi(r.x / ff, r.y / ff, r.width / ff + 1, r.height / ff + 1);
     const cv::Mat response = FrangiResponse(hessian, options_.frangi, roi);
-    if (auto fit = FitShaftInBox(response, ff, regions.tool_mask, rf, box, fov, options_.lines)) fits.push_back(*fit);
+    if (auto fit = FitShaftInBox(response, ff, regions.tool_mask, rf, box, fov, lines)) fits.push_back(*fit);
   }
   // One instrument found in two boxes: keep the better supported.
   std::sort(fits.begin(), fits.end(), [](const ShaftFit& a, const ShaftFit& b) { return a.track.confidence > b.track.confidence; });
@@ -196,7 +199,7 @@ TrackedFrame FrangiTracker::track(const cv::Mat& bgr, const cv::Mat&) {
   // New instruments (or re-initialisation) from the remaining candidates, best supported first. More
   // tracks are kept than reported so that a clutter track cannot keep an instrument out.
   for (size_t i = 0; i < fits.size() && static_cast<int>(tracks_.size()) < 3 * options_.max_instruments; ++i) {
-    if (used[i]) continue;
+    if (used[i] || fits[i].track.confidence < options_.lines.min_confidence) continue;
     Track t{next_id_++, fits[i].track, 0};
     t.last.track_id = t.id;
     tracks_.push_back(t);

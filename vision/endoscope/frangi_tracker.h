@@ -46,6 +46,11 @@ struct FrangiTrackerOptions {
   BorderRefineOptions refine;
   // Most instruments reported per frame (a laparoscopic scene rarely shows more than three).
   int max_instruments = 3;
+  // Hysteresis: a candidate continuing a track (compatible with its previous pose) needs only this share
+  // of lines.min_confidence; a new track needs all of it. An instrument whose contrast drops for a while
+  // (its shaft against tissue of the same low chroma) is followed through, while clutter of that
+  // confidence does not start tracks. 1 turns the hysteresis off.
+  double continue_confidence_fraction = 0.75;
   // Frames a track may go unmatched before it is dropped and the instrument searched from scratch.
   int max_misses = 5;
   // Largest change of a matched instrument between frames: axis angle (degrees) and tip displacement as
@@ -69,7 +74,8 @@ class FrangiTracker final : public EndoscopeTracker {
   TrackedFrame track(const cv::Mat& bgr, const cv::Mat& unused_right = cv::Mat()) override;
   void reset() override;
 
-  // The shaft candidates of one frame without tracking (every box that yields a border pair).
+  // The shaft candidates of one frame without tracking (every box that yields a border pair with at least
+  // continue_confidence_fraction x lines.min_confidence).
   // predicted: boxes (full-image pixels) where tracked instruments were, searched as well, so that a
   // shaft whose region merges with a shadow in this frame is still refined where it was.
   std::vector<ShaftFit> detect(const cv::Mat& bgr, const std::vector<cv::RotatedRect>& predicted = {}) const;
