@@ -59,7 +59,7 @@ TEST_CASE("the lap-tracking score matches each annotation to the nearest head an
 }
 
 // Figures this build reaches on the real sequence (see the report of issue 6; 82.1 % within 20 px, 93.8 %
-// within 40 px, angle median 2.53 deg): a regression floor below the issue's distance targets, which the
+// within 40 px, angle median 2.54 deg): a regression floor below the issue's distance targets, which the
 // test tagged [lap-targets] asserts and this build does not yet meet, and the angle target, which it meets.
 TEST_CASE("the Frangi tracker on the real laparoscopic sequence keeps its measured accuracy", "[server][lap][data]") {
   const auto dir = st::testing::shared_data() / "lap-tool-tracking";
