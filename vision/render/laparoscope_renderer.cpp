@@ -75,6 +75,13 @@ std::string LaparoscopeInstrument::Check() const {
   return "";
 }
 
+std::string TissueDent::Check() const {
+  if (!centre_in_scene.allFinite()) return "dent centre must be finite";
+  if (!(depth_mm >= 0 && depth_mm < 30)) return "dent depth_mm must be in [0, 30)";
+  if (!(radius_mm > 0.5 && radius_mm < 100)) return "dent radius_mm must be in (0.5, 100)";
+  return "";
+}
+
 std::string LaparoscopeSceneOptions::Check() const {
   if (!(tissue_point.z() > 5)) return "tissue_point must lie in front of the camera (z > 5 mm)";
   if (!(tissue_normal.norm() > 1e-9) || tissue_normal.z() >= 0) return "tissue_normal must face the camera (negative z)";
@@ -157,10 +164,12 @@ LaparoscopeFrame LaparoscopeRenderer::Render(const LaparoscopeFrameSpec& spec) c
   for (const auto& ins : spec.instruments)
     if (auto e = ins.Check(); !e.empty()) throw std::invalid_argument("laparoscope instrument: " + e);
   if (!(spec.smoke >= 0 && spec.smoke <= 1)) throw std::invalid_argument("laparoscope frame: smoke must be in [0, 1]");
+  if (auto e = spec.dent.Check(); !e.empty()) throw std::invalid_argument("laparoscope frame: " + e);
   const int w = camera_.width, h = camera_.height;
   LaparoscopeFrame frame;
   frame.image.create(h, w, CV_8UC3);
   frame.mask = cv::Mat::zeros(h, w, CV_8U);
+  frame.depth_mm = cv::Mat::zeros(h, w, CV_32F);
   const Eigen::Matrix3d R = spec.scene_from_camera.linear();
   const Eigen::Vector3d o = spec.scene_from_camera.translation();
   const Eigen::Isometry3d camera_from_scene = spec.scene_from_camera.inverse();
@@ -201,9 +210,17 @@ LaparoscopeFrame LaparoscopeRenderer::Render(const LaparoscopeFrameSpec& spec) c
   const double plane_d = normal_.dot(scene_.tissue_point);
   // The light source sits at the lens; exposure is set for the tissue's distance.
   const double ref_mm = scene_.tissue_point.norm();
+  // The dent in the plane's (e1, e2) coordinates; the surface is the plane moved by h = -depth g(r) along
+  // its normal, and a ray meets it where n.(o + t d) = plane_d + h(x(t), y(t)), solved by fixed-point
+  // iteration from the flat plane's t (the dent's slope, at most 0.61 depth / radius, keeps it contracting).
+  const bool dent_on = spec.dent.depth_mm > 0;
+  const Eigen::Vector3d dent_foot = spec.dent.centre_in_scene - (normal_.dot(spec.dent.centre_in_scene) - plane_d) * normal_ - scene_.tissue_point;
+  const double dent_x = dent_foot.dot(e1_), dent_y = dent_foot.dot(e2_);
+  const double dent_inv_2s2 = 0.5 / (spec.dent.radius_mm * spec.dent.radius_mm), dent_reach = 5.0 * spec.dent.radius_mm;
   for (int v = 0; v < h; ++v) {
     auto* row = frame.image.ptr<cv::Vec3b>(v);
     auto* mrow = frame.mask.ptr<uchar>(v);
+    auto* zrow = frame.depth_mm.ptr<float>(v);
     for (int u = 0; u < w; ++u) {
       const size_t i = static_cast<size_t>(v) * w + u;
       const Eigen::Vector3d rc(ray_x_[i], ray_y_[i], 1.0);
@@ -217,15 +234,28 @@ LaparoscopeFrame LaparoscopeRenderer::Render(const LaparoscopeFrameSpec& spec) c
       if (denom < -1e-6) {
         t_tissue = (plane_d - o.dot(normal_)) / denom;
         if (t_tissue > 0) {
-          const Eigen::Vector3d p = o + t_tissue * d - scene_.tissue_point;
+          Eigen::Vector3d p = o + t_tissue * d - scene_.tissue_point;
+          double facing = -denom;  // cosine between the ray and the surface normal
+          if (dent_on && std::hypot(p.dot(e1_) - dent_x, p.dot(e2_) - dent_y) < dent_reach) {
+            double hx = 0, hy = 0;
+            for (int it = 0; it < 8; ++it) {
+              const double dx = p.dot(e1_) - dent_x, dy = p.dot(e2_) - dent_y;
+              const double height = -spec.dent.depth_mm * std::exp(-(dx * dx + dy * dy) * dent_inv_2s2);
+              t_tissue = (plane_d + height - o.dot(normal_)) / denom;
+              p = o + t_tissue * d - scene_.tissue_point;
+              hx = -height * dx * 2.0 * dent_inv_2s2;
+              hy = -height * dy * 2.0 * dent_inv_2s2;
+            }
+            facing = std::max(1e-3, -d.dot((normal_ - hx * e1_ - hy * e2_).normalized()));
+          }
           const float x = static_cast<float>(p.dot(e1_)), y = static_cast<float>(p.dot(e2_));
           float c[3];
-          tissue_.Sample(x, y, static_cast<float>(t_tissue * fp_per_t / std::sqrt(-denom)), c);
+          tissue_.Sample(x, y, static_cast<float>(t_tissue * fp_per_t / std::sqrt(facing)), c);
           // Coaxial light: falls off with distance squared around a 70 mm working distance.
-          const double light = std::min(1.5, (ref_mm * ref_mm) / (t_tissue * t_tissue) * 1.15) * (0.6 + 0.4 * -denom);
+          const double light = std::min(1.5, (ref_mm * ref_mm) / (t_tissue * t_tissue) * 1.15) * (0.6 + 0.4 * facing);
           const int tu = std::clamp(static_cast<int>((x + 0.5 * scene_.texture_mm) / scene_.mm_per_texel), 0, wet_.cols - 1);
           const int tv = std::clamp(static_cast<int>((0.5 * scene_.texture_mm - y) / scene_.mm_per_texel), 0, wet_.rows - 1);
-          const double sheen = std::min(1.0, spec.specular * 1.3 * wet_.at<float>(tv, tu) * std::pow(-denom, 4.0));
+          const double sheen = std::min(1.0, spec.specular * 1.3 * wet_.at<float>(tv, tu) * std::pow(facing, 4.0));
           for (int k = 0; k < 3; ++k) col[k] = std::min(255.0, c[k] * light + 255.0 * sheen);
         }
       }
@@ -252,6 +282,7 @@ LaparoscopeFrame LaparoscopeRenderer::Render(const LaparoscopeFrameSpec& spec) c
         for (int k = 0; k < 3; ++k) col[k] = col[k] * (1 - a) + smoke_col[k] * a;
       }
       row[u] = cv::Vec3b(cv::saturate_cast<uchar>(col[0]), cv::saturate_cast<uchar>(col[1]), cv::saturate_cast<uchar>(col[2]));
+      if (best_t > 0 && best_t < 1e29) zrow[u] = static_cast<float>(best_t / rn);
       if (owner >= 0) {
         mrow[u] = static_cast<uchar>(owner + 1);
         ++frame.instruments[static_cast<size_t>(owner)].mask_pixels;

@@ -43,6 +43,17 @@ struct LaparoscopeSceneOptions {
   std::string Check() const;
 };
 
+// A smooth indentation of the tissue, as an instrument pressing on it makes: the surface moves away from
+// the camera along the tissue normal by depth_mm exp(-r^2 / (2 radius_mm^2)), r the in-plane distance
+// from the centre's foot on the plane. The texture stays attached to the tissue (it moves along the
+// normal). Default depth 0: the flat plane, and frames identical to those without a dent.
+struct TissueDent {
+  Eigen::Vector3d centre_in_scene = Eigen::Vector3d(0, 0, 90);  // projected onto the tissue plane
+  double depth_mm = 0.0;   // >= 0; 0 turns the dent off
+  double radius_mm = 6.0;  // Gaussian sigma in the plane, mm; a grasper tip dents ~5-10 mm around it
+  std::string Check() const;
+};
+
 struct LaparoscopeFrameSpec {
   Eigen::Isometry3d scene_from_camera = Eigen::Isometry3d::Identity();
   std::vector<LaparoscopeInstrument> instruments;  // 0..3
@@ -50,6 +61,7 @@ struct LaparoscopeFrameSpec {
   double specular = 1.0;      // strength of the wet highlights
   double haze_phase = 0.0;    // moves the smoke pattern between frames
   ImagingOptions imaging;
+  TissueDent dent;            // off by default
 };
 
 struct LaparoscopeInstrumentTruth {
@@ -64,6 +76,9 @@ struct LaparoscopeInstrumentTruth {
 struct LaparoscopeFrame {
   cv::Mat image;  // 8-bit BGR
   cv::Mat mask;   // CV_8U: 0 tissue, k+1 for instrument k
+  // CV_32F ground-truth depth: z in this camera's frame (mm) of the surface each pixel's centre ray hits
+  // first (the instrument where the mask says so, else the tissue); 0 where the ray hits nothing.
+  cv::Mat depth_mm;
   std::vector<LaparoscopeInstrumentTruth> instruments;
 };
 
