@@ -33,13 +33,15 @@ std::optional<TipDepthMap> TipSphereRegion(const PinholeCamera& left, const Eige
   return map;
 }
 
-std::optional<TipDepthMap> TipSphereDepth(const cv::Mat& left, const cv::Mat& right, const cv::Mat& instrument_mask, const PinholeCamera& camera,
-                                          double baseline_mm, const Eigen::Vector3d& tip_in_camera, const StereoDisparity& disparity,
-                                          const TipSphereOptions& options) {
+std::optional<TipDepthMap> TipSphereDepth(const cv::Mat& left, const cv::Mat& right, const cv::Mat& instrument_mask, const cv::Mat& right_instrument_mask,
+                                          const PinholeCamera& camera, double baseline_mm, const Eigen::Vector3d& tip_in_camera,
+                                          const StereoDisparity& disparity, const TipSphereOptions& options) {
   if (!(baseline_mm > 0)) throw std::invalid_argument("tip sphere depth: baseline_mm must be > 0");
   if (left.cols != camera.width || left.rows != camera.height) throw std::invalid_argument("tip sphere depth: the images must have the camera's size");
   if (!instrument_mask.empty() && (instrument_mask.size() != left.size() || instrument_mask.type() != CV_8U))
     throw std::invalid_argument("tip sphere depth: the instrument mask must be CV_8U of the image's size");
+  if (!right_instrument_mask.empty() && (right_instrument_mask.size() != left.size() || right_instrument_mask.type() != CV_8U))
+    throw std::invalid_argument("tip sphere depth: the right instrument mask must be CV_8U of the image's size");
   auto map = TipSphereRegion(camera, tip_in_camera, options);
   if (!map) return std::nullopt;
   const cv::Mat disp = disparity.Compute(left, right, map->region);
@@ -47,6 +49,11 @@ std::optional<TipDepthMap> TipSphereDepth(const cv::Mat& left, const cv::Mat& ri
   if (!instrument_mask.empty()) {
     const int k = 2 * options.instrument_margin_px + 1;
     cv::dilate(instrument_mask(map->region), excluded, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
+  }
+  cv::Mat right_excluded;
+  if (!right_instrument_mask.empty()) {
+    const int k = 2 * options.instrument_margin_px + 1;
+    cv::dilate(right_instrument_mask, right_excluded, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
   }
   map->depth_mm = cv::Mat(left.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
   const double fb = camera.fx * baseline_mm, r2 = map->radius_px * map->radius_px, radius2_mm = options.radius_mm * options.radius_mm;
@@ -58,6 +65,10 @@ std::optional<TipDepthMap> TipSphereDepth(const cv::Mat& left, const cv::Mat& ri
     for (int u = map->region.x; u < map->region.x + map->region.width; ++u) {
       const double du = u - map->centre_px.x(), dv = v - map->centre_px.y();
       if (du * du + dv * dv > r2 || !(d[u] > 0) || (ex && ex[u - map->region.x])) continue;
+      if (!right_excluded.empty()) {
+        const int partner = static_cast<int>(std::lround(u - d[u]));
+        if (partner >= 0 && partner < left.cols && right_excluded.at<uchar>(v, partner)) continue;
+      }
       // The point must lie in the sphere itself, not only in its image: a match gone wrong in a
       // half-occlusion beside the shaft lands far in front of or behind it.
       const double zz = fb / d[u];

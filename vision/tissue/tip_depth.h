@@ -41,10 +41,14 @@ struct TipDepthMap {
 std::optional<TipDepthMap> TipSphereRegion(const PinholeCamera& left, const Eigen::Vector3d& tip_in_camera, const TipSphereOptions& options);
 
 // Depth inside the tip sphere of a rectified pair (left camera = the rectified camera; rectification
-// keeps fx = fy). instrument_mask: CV_8U of the image size, non-zero on instruments, or empty. Throws
-// std::invalid_argument for bad inputs; returns nullopt as TipSphereRegion does.
-std::optional<TipDepthMap> TipSphereDepth(const cv::Mat& left, const cv::Mat& right, const cv::Mat& instrument_mask, const PinholeCamera& camera,
-                                          double baseline_mm, const Eigen::Vector3d& tip_in_camera, const StereoDisparity& disparity,
-                                          const TipSphereOptions& options);
+// keeps fx = fy). instrument_mask: CV_8U of the image size, non-zero on instruments in the left view, or
+// empty. right_instrument_mask: the same for the right view, or empty: a left pixel whose match x - d
+// falls on the instrument in the right view is half-occluded (the shaft, nearer than the tissue, hides
+// its partner), and its disparity is the matcher's guess, so it is left out. A shaft rising towards the
+// lens hides a band some tens of pixels wide beside itself. Throws std::invalid_argument for bad inputs;
+// returns nullopt as TipSphereRegion does.
+std::optional<TipDepthMap> TipSphereDepth(const cv::Mat& left, const cv::Mat& right, const cv::Mat& instrument_mask, const cv::Mat& right_instrument_mask,
+                                          const PinholeCamera& camera, double baseline_mm, const Eigen::Vector3d& tip_in_camera,
+                                          const StereoDisparity& disparity, const TipSphereOptions& options);
 
 }  // namespace st::vision

@@ -67,9 +67,15 @@ TissueEvaluation EvaluateTissueDepth(const TissueEvaluationOptions& o, const Tis
     TissueContactResult result;
     auto depth = [&](const TissueFrame& f, bool timed) {
       const double t0 = ThreadMs();
+      const cv::Mat right = ShiftRows(f.pair.right.image, dy);
       const cv::Mat instrument = segmenter.Segment(f.pair.left.image, f.instrument).mask;
-      auto map = TipSphereDepth(f.pair.left.image, ShiftRows(f.pair.right.image, dy), instrument, camera, o.scene.baseline_mm,
-                                f.instrument.tip_in_camera, disparity, o.sphere);
+      // The prior in the right camera: the rig's calibrated translation (the toe-in is the alignment's
+      // to absorb).
+      InstrumentPrior in_right = f.instrument;
+      in_right.tip_in_camera.x() -= o.scene.baseline_mm;
+      const cv::Mat right_instrument = segmenter.Segment(right, in_right).mask;
+      auto map = TipSphereDepth(f.pair.left.image, right, instrument, right_instrument, camera, o.scene.baseline_mm, f.instrument.tip_in_camera,
+                                disparity, o.sphere);
       if (timed) result.ms_per_frame = ThreadMs() - t0;
       return map;
     };
@@ -82,6 +88,7 @@ TissueEvaluation EvaluateTissueDepth(const TissueEvaluationOptions& o, const Tis
         if (!std::isfinite(z) || hover.pair.left.mask.at<uchar>(v, u) != 0) continue;  // tissue pixels by the truth
         errors.push_back(std::abs(z - hover.pair.left.depth_mm.at<float>(v, u)));
       }
+    if (errors.empty()) continue;
     result.pixels = static_cast<int>(errors.size());
     result.median_error_mm = MedianOf(errors);
     pooled.insert(pooled.end(), errors.begin(), errors.end());
