@@ -149,7 +149,7 @@ nlohmann::json Tissue(const std::string& name, double toe_in_rad, double row_til
   return {{"rig", {{"baseline_mm", o.scene.baseline_mm}, {"tissue_depth_mm", o.scene.tissue_depth_mm}, {"toe_in_deg", toe_in_rad * 180 / kPi}, {"row_tilt_deg", row_tilt_rad * 180 / kPi}}},
           {"rectification", {{"measured", e.rectification.measured}, {"vertical_offset_px", e.rectification.vertical_offset_px}, {"expected_px", fx * std::tan(row_tilt_rad)},
                              {"spread_px", e.rectification.spread_px}, {"matches", e.rectification.matches}}},
-          {"disparity_offset", {{"offset_px", e.offset.offset_px}, {"geometric_px", fx * std::tan(toe_in_rad)}, {"spread_px", e.offset.spread_px}, {"points", e.offset.points}}},
+          {"disparity_offset", {{"offset_px", e.offset.offset_px}, {"geometric_px", -fx * std::tan(toe_in_rad)}, {"spread_px", e.offset.spread_px}, {"points", e.offset.points}}},
           {"contact_points", e.contacts.size()},
           {"depth_error_mm", {{"pooled_median", e.pooled_median_error_mm}, {"per_frame_median", Stats(frame_error)}}},
           {"indentation", {{"press_mm", o.press_mm}, {"threshold_mm", o.indentation.threshold_mm}, {"measured_pairs", measured},
@@ -177,7 +177,8 @@ int EvalPriorSeg(const std::vector<std::string>& argv) {
   nlohmann::json out;
   out["segmentation"] = Segmentation(frames, seed, png);
   out["tissue_ideal_rig"] = Tissue("ideal", 0.0, 0.0, contacts, seed + 2, png);
-  // A toe-in of 0.3 degrees (~2.4 px of disparity) and a tilt of 0.2 degrees (~1.6 px of rows).
+  // A toe-in of 0.3 degrees (the right camera turned about +y: measured disparities ~2.4 px too large, so
+  // the offset to add is -f tan(0.3 deg)) and a tilt of 0.2 degrees (~1.6 px of rows).
   out["tissue_misaligned_rig"] = Tissue("misaligned", 0.3 * kPi / 180.0, 0.2 * kPi / 180.0, contacts, seed + 2, png);
   std::cout << out.dump(2) << "\n";
   return 0;

@@ -77,7 +77,10 @@ Eigen::Vector2d PriorAlignment::Apply(const Eigen::Vector2d& p) const {
 PriorAlignment AlignPrior(const cv::Mat& prior, const cv::Mat& likelihood, const PriorAlignmentOptions& o, const std::optional<Eigen::Vector2d>& anchor_px) {
   if (auto e = o.Check(); !e.empty()) throw std::invalid_argument("prior alignment options: " + e);
   if (prior.empty() || prior.type() != CV_8U) throw std::invalid_argument("prior alignment: the prior must be CV_8U");
-  if (likelihood.type() != CV_32F || likelihood.size() != prior.size()) throw std::invalid_argument("prior alignment: the likelihood must be CV_32F of the prior's size");
+  const double k = o.work_scale;
+  const cv::Size work(static_cast<int>(std::lround(prior.cols * k)), static_cast<int>(std::lround(prior.rows * k)));
+  if (likelihood.type() != CV_32F || (likelihood.size() != prior.size() && likelihood.size() != work))
+    throw std::invalid_argument("prior alignment: the likelihood must be CV_32F of the prior's size or of the work size");
   PriorAlignment out;
   const cv::Moments m = cv::moments(prior, /*binaryImage=*/true);
   if (m.m00 < 1) return out;
@@ -87,14 +90,10 @@ PriorAlignment AlignPrior(const cv::Mat& prior, const cv::Mat& likelihood, const
   if (!anchor.allFinite()) throw std::invalid_argument("prior alignment: the anchor must be finite");
   out.centre_px = anchor;
 
-  const double k = o.work_scale;
-  cv::Mat u, q;
+  cv::Mat u, q = likelihood;
   prior.convertTo(u, CV_32F, 1.0 / 255.0);
-  q = likelihood;
-  if (k < 1) {
-    cv::resize(u, u, cv::Size(), k, k, cv::INTER_AREA);
-    cv::resize(q, q, cv::Size(), k, k, cv::INTER_AREA);
-  }
+  if (work != prior.size()) cv::resize(u, u, work, 0, 0, cv::INTER_AREA);
+  if (q.size() != work) cv::resize(q, q, work, 0, 0, cv::INTER_AREA);
   cv::Mat hann;
   cv::createHanningWindow(hann, u.size(), CV_32F);
   const cv::Mat qw = Windowed(q, hann);

@@ -67,7 +67,8 @@ struct PriorAlignment {
   Eigen::Vector2d Apply(const Eigen::Vector2d& prior_px) const;
 };
 
-// prior: CV_8U (non-zero on the instrument); likelihood: CV_32F of the same size (bright on the tool).
+// prior: CV_8U (non-zero on the instrument); likelihood: CV_32F (bright on the tool) of the prior's size or
+// already at the work size (the prior's size x work_scale, rounded), which saves computing it in full.
 // An empty prior gives the identity. Throws std::invalid_argument for mismatched inputs or bad options.
 // anchor_px: the point rotation and scale act about and the Fourier-Mellin crop centres on (the projected
 // tip); the prior's centroid when absent.

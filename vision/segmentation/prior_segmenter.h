@@ -30,7 +30,7 @@ struct PriorSegmenterOptions {
 struct PriorSegmentation {
   cv::Mat prior;          // U as projected, CV_8U
   cv::Mat aligned_prior;  // U after the alignment, CV_8U
-  cv::Mat likelihood;     // Q, CV_32F
+  cv::Mat likelihood;     // Q, CV_32F of the frame's size, computed around the aligned prior (0 elsewhere)
   cv::Mat mask;           // the instrument, CV_8U 0/255
   PriorAlignment alignment;
   TissueColourModel tissue;
