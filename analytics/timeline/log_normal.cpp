@@ -73,6 +73,33 @@ void LogNormal::ResidualMoments(double elapsed, double* mean, double* variance) 
   *variance = std::max(m2 - m1 * m1, 0.0);
 }
 
+double LogNormal::RawMoment(int k) const { return std::exp(k * log_mean + k * k * log_sd * log_sd / 2); }
+
+void LogNormal::ResidualRawMoments(double elapsed, double raw[3]) const {
+  const double s = log_sd, mu = log_mean;
+  if (elapsed <= 0) {
+    for (int k = 1; k <= 3; ++k) raw[k - 1] = RawMoment(k);
+    return;
+  }
+  const double ld = std::log(elapsed);
+  const double survival = NormalCdf((mu - ld) / s);
+  if (survival < 1e-9) {
+    const double mrl = elapsed * s * s / std::max(ld - mu, 1e-6);
+    raw[0] = mrl;
+    raw[1] = 2 * mrl * mrl;
+    raw[2] = 6 * mrl * mrl * mrl;
+    return;
+  }
+  double m[3];
+  for (int k = 1; k <= 3; ++k) m[k - 1] = RawMoment(k) * NormalCdf((mu + k * s * s - ld) / s) / survival;
+  const double d = elapsed;
+  const double r1 = std::max(m[0] - d, 0.0);
+  const double r2 = std::max(m[1] - 2 * d * m[0] + d * d, r1 * r1);
+  raw[0] = r1;
+  raw[1] = r2;
+  raw[2] = std::max(m[2] - 3 * d * m[1] + 3 * d * d * m[0] - d * d * d, 0.0);
+}
+
 LogNormal LogNormal::Fit(const std::vector<double>& durations_s, double min_log_sd) {
   if (durations_s.empty()) throw std::invalid_argument("log-normal fit of no durations");
   double sum = 0, sum2 = 0;

@@ -7,6 +7,7 @@
 //   E[R] = E[D 1{D>d}] / S(d) - d and E[R^2] = E[D^2 1{D>d}] / S(d) - 2 d E[D | D > d] + d^2.
 //   Far in the tail (S(d) below 1e-9) the ratio is numerically void; the asymptotic mean residual
 //   life d s^2 / (ln d - mu) is used instead (with the same value as standard deviation).
+//   Third moment: E[R^3] = M3 - 3 d M2 + 3 d^2 M1 - d^3 with M_k = E[D^k 1{D>d}] / S(d).
 // Thread-safety: a plain value; its methods are const.
 #pragma once
 #include <vector>
@@ -27,6 +28,9 @@ struct LogNormal {
   double Cdf(double x) const;
   // Mean and variance of the time still to go after `elapsed` seconds, given that it has not ended.
   void ResidualMoments(double elapsed, double* mean, double* variance) const;
+  // Raw moments E[R], E[R^2], E[R^3] of that residual (the same tail rule: exponential moments there).
+  void ResidualRawMoments(double elapsed, double raw[3]) const;
+  double RawMoment(int k) const;  // E[D^k] = exp(k mu + k^2 s^2 / 2)
 
   // Maximum-likelihood fit of positive durations (values below 1 s are taken as 1 s); the spread is
   // floored at min_log_sd because a handful of samples understates it. Throws when empty.

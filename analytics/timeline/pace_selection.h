@@ -8,6 +8,7 @@
 // effect is dropped when it does not lower the pooled absolute error of the remaining time.
 // Thread-safety: a free function on values.
 #pragma once
+#include <map>
 #include <string>
 #include <vector>
 
@@ -15,21 +16,36 @@
 
 namespace st::analytics {
 
+// Which predictions the selection may choose from. kSelect: the log-normal sum with or without the
+// pace effect. kSelectAll: those and the empirical (empirical_remaining.h), correlated (weight 0.5 and
+// 1) and kernel (bandwidth scale 1) predictions of remaining_time.h. The single ones force one
+// prediction without comparison. On the POEM and Cholec80 tables at hand (10 to 14 procedures) every
+// alternative loses to the log-normal sum and kSelectAll's extra choices only add selection noise, so
+// kSelect is the default; the others are for data sets with more procedures and for reports.
+enum class RemainingMethod { kSelect, kSelectAll, kEmpirical, kCorrelated, kKernel };
+
 struct PaceSelectionOptions {
   // Replay step of the inner comparison, seconds: 10 s resolves the phase changes that matter at a tenth
   // of the cost of the evaluation's 1 s.
   double step_s = 10.0;
+  RemainingMethod method = RemainingMethod::kSelect;
   std::string Check() const;
 };
 
 struct ValidatedModel {
   ProcedureModel model;
-  double pace_mae_s = 0.0, no_pace_mae_s = 0.0;  // inner leave-one-out errors; 0 when not compared
-  bool compared = false;                          // false with fewer than 3 procedures or no pace effect
+  // Inner leave-one-out errors of the log-normal sum with and without the pace effect; 0 when not
+  // compared (pace_mae_s also when the model has no pace effect).
+  double pace_mae_s = 0.0, no_pace_mae_s = 0.0;
+  std::map<std::string, double> inner_mae_s;  // every compared candidate's error, by name
+  std::string chosen;                         // the winning candidate; empty when not compared
+  bool compared = false;                      // false with fewer than 3 procedures or one candidate
 };
 
-// LearnProcedureModel(procedures, name, learning) with procedure_effect_sd set to 0 when the inner
-// comparison finds the model better without it. Throws as LearnProcedureModel does.
+// LearnProcedureModel(procedures, name, learning), then whichever candidate prediction of `method` the
+// inner comparison finds best: procedure_effect_sd is set to 0 unless the pace effect wins, and the
+// model's empirical_remaining, correlation_weight and kernel_bandwidth_scale say which other one won.
+// Throws as LearnProcedureModel does.
 ValidatedModel LearnValidatedModel(const std::vector<AnnotatedProcedure>& procedures, const std::string& name,
                                    const ModelLearningOptions& learning = {}, const ReplayOptions& replay = {},
                                    const PaceSelectionOptions& options = {});

@@ -3,12 +3,11 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "analytics/timeline/pace_selection.h"
 
 namespace st::analytics {
 
 LeaveOneOutResult EvaluateLeaveOneOut(const std::vector<AnnotatedProcedure>& procs, const ReplayOptions& options,
-                                      const ModelLearningOptions& learning) {
+                                      const ModelLearningOptions& learning, const PaceSelectionOptions& selection) {
   if (procs.size() < 2)
     throw std::invalid_argument("leave-one-out needs at least two procedures, found " + std::to_string(procs.size()));
   LeaveOneOutResult out;
@@ -20,7 +19,8 @@ LeaveOneOutResult EvaluateLeaveOneOut(const std::vector<AnnotatedProcedure>& pro
     std::vector<AnnotatedProcedure> train;
     for (std::size_t j = 0; j < procs.size(); ++j)
       if (j != i) train.push_back(procs[j]);
-    const ValidatedModel validated = LearnValidatedModel(train, "without_" + procs[i].id, learning, options);
+    const ValidatedModel validated = LearnValidatedModel(train, "without_" + procs[i].id, learning, options, selection);
+    ++out.chosen[validated.chosen.empty() ? "not compared" : validated.chosen];
     const ProcedureModel& model = validated.model;
     out.pace_kept += validated.model.procedure_effect_sd > 0;
     ProcedureSummary ps;
@@ -33,6 +33,10 @@ LeaveOneOutResult EvaluateLeaveOneOut(const std::vector<AnnotatedProcedure>& pro
       for (std::size_t k = 0; k < r.abs_error_s.size(); ++k) {
         ps.mae_s += r.abs_error_s[k];
         ps.baseline_mae_s += r.baseline_abs_error_s[k];
+        auto& seg = out.segments[r.segment[k]];
+        ++seg.seconds;
+        seg.mae_s += r.abs_error_s[k];
+        seg.baseline_mae_s += r.baseline_abs_error_s[k];
       }
       n += static_cast<long long>(r.abs_error_s.size());
       inside += r.inside_interval;
@@ -60,6 +64,10 @@ LeaveOneOutResult EvaluateLeaveOneOut(const std::vector<AnnotatedProcedure>& pro
   out.baseline_mae_s = base / static_cast<double>(out.seconds);
   out.ratio = base > 0 ? err / base : 0.0;
   out.interval_coverage = static_cast<double>(inside) / static_cast<double>(out.seconds);
+  for (auto& [name, seg] : out.segments) {
+    seg.mae_s /= static_cast<double>(seg.seconds);
+    seg.baseline_mae_s /= static_cast<double>(seg.seconds);
+  }
   for (const auto& phase : first_seen) {
     auto s = starts[phase];
     s.mae_s /= s.count;

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "analytics/timeline/phase_replay.h"
+#include "analytics/timeline/pace_selection.h"
 
 namespace st::analytics {
 
@@ -16,6 +16,11 @@ struct PhaseStartSummary {
   std::string phase;
   int count = 0;
   double mae_s = 0.0, mean_error_s = 0.0, baseline_mae_s = 0.0;
+};
+
+struct SegmentSummary {
+  long long seconds = 0;
+  double mae_s = 0.0, baseline_mae_s = 0.0;
 };
 
 struct ProcedureSummary {
@@ -31,13 +36,16 @@ struct LeaveOneOutResult {
   double mae_s = 0.0, baseline_mae_s = 0.0, ratio = 0.0;
   double interval_coverage = 0.0;  // fraction of seconds whose truth lay in the predicted interval
   int pace_kept = 0;               // folds whose model kept its pace effect (pace_selection.h)
+  std::map<std::string, int> chosen;  // folds per winning candidate of the inner comparison
   std::vector<PhaseStartSummary> phase_starts;
+  std::map<std::string, SegmentSummary> segments;  // errors over the seconds spent in each phase or gap
   std::map<std::string, int> alert_counts;
   std::vector<ProcedureSummary> per_procedure;
 };
 
 // Throws std::invalid_argument with fewer than two procedures.
 LeaveOneOutResult EvaluateLeaveOneOut(const std::vector<AnnotatedProcedure>& procedures,
-                                      const ReplayOptions& options = {}, const ModelLearningOptions& learning = {});
+                                      const ReplayOptions& options = {}, const ModelLearningOptions& learning = {},
+                                      const PaceSelectionOptions& selection = {});
 
 }  // namespace st::analytics

@@ -53,6 +53,7 @@ ReplayResult ReplayAnnotation(const ProcedureModel& model, const PhaseAnnotation
     const double baseline = std::max(model.mean_total_s - t, 0.0);
     out.abs_error_s.push_back(std::abs(predicted - truth));
     out.baseline_abs_error_s.push_back(std::abs(baseline - truth));
+    out.segment.push_back(segs[seg].gap ? segs[seg].phase + " gap" : segs[seg].phase);
     if ((entered || t == 0) && !segs[seg].gap)
       out.phase_starts.push_back({segs[seg].phase, t, predicted - truth, baseline - truth});
     const auto t_us = static_cast<std::int64_t>(std::llround(t * 1e6));

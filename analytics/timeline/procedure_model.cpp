@@ -29,6 +29,11 @@ std::string ProcedureModel::Check() const {
   }
   if (!(procedure_effect_sd >= 0) || !std::isfinite(procedure_effect_sd)) return "procedure_effect_sd must be >= 0";
   if (!(total.log_sd > 0)) return "total duration needs a positive log_sd";
+  if (!(correlation_weight >= 0 && correlation_weight <= 1)) return "correlation_weight must be in [0, 1]";
+  if (correlation_weight > 0 && log_correlation.size() != phases.size())
+    return "correlation_weight needs a log_correlation of one row per phase";
+  for (const auto& row : log_correlation)
+    if (row.size() != phases.size()) return "log_correlation must be square, one row and column per phase";
   if (!(mean_total_s > 0)) return "mean_total_s must be positive";
   return "";
 }
@@ -39,22 +44,76 @@ std::string ModelLearningOptions::Check() const {
   return "";
 }
 
+namespace {
+
+// Pairwise weighted correlation of the first-occurrence log durations about the fitted log means,
+// scaled by the fitted spreads (floored, hence clamped); pairs seen together in fewer than three
+// procedures' worth of annotations stay uncorrelated.
+std::vector<std::vector<double>> LogCorrelation(const ProcedureModel& model,
+                                                const std::vector<std::vector<std::pair<std::string, double>>>& logs,
+                                                const std::vector<double>& weights) {
+  const std::size_t n = model.phases.size();
+  std::vector<std::vector<double>> sum(n, std::vector<double>(n, 0.0)), w(n, std::vector<double>(n, 0.0));
+  for (std::size_t a = 0; a < logs.size(); ++a) {
+    std::vector<double> r(n, std::nan(""));
+    for (const auto& [phase, l] : logs[a]) {
+      const int k = model.PhaseIndex(phase);
+      if (k >= 0 && std::isnan(r[k])) r[k] = l - model.phases[k].duration.log_mean;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j)
+        if (!std::isnan(r[i]) && !std::isnan(r[j])) {
+          sum[i][j] += weights[a] * r[i] * r[j];
+          w[i][j] += weights[a];
+        }
+  }
+  std::vector<std::vector<double>> out(n, std::vector<double>(n, 0.0));
+  for (std::size_t i = 0; i < n; ++i) {
+    out[i][i] = 1.0;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (i == j || w[i][j] < 3.0) continue;
+      const double c = sum[i][j] / w[i][j] / (model.phases[i].duration.log_sd * model.phases[j].duration.log_sd);
+      out[i][j] = std::clamp(c, -0.95, 0.95);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 ProcedureModel LearnProcedureModel(const std::vector<AnnotatedProcedure>& procedures, const std::string& name,
                                    const ModelLearningOptions& options) {
   if (const auto e = options.Check(); !e.empty()) throw std::invalid_argument(e);
   struct Acc {
     std::vector<double> durations, gaps, relative_starts;
+    std::vector<PhaseOutcome> outcomes;
     int occurrences = 0;
   };
   std::map<std::string, Acc> acc;
   std::vector<double> totals;
   std::vector<std::vector<std::pair<std::string, double>>> logs_per_annotation;  // (phase, ln duration)
+  std::vector<double> annotation_weight;  // 1 / annotations of its procedure
   for (const auto& proc : procedures)
     for (const auto& ann : proc.annotations) {
       const auto segs = Normalise(ann, options.min_gap_s);
       const double total = segs.back().end_s;
       if (!(total > 0)) continue;
       totals.push_back(total);
+      std::map<std::string, int> visits;
+      for (const auto& s : segs) visits[s.phase] += !s.gap;
+      for (std::size_t i = 0; i < segs.size(); ++i) {
+        if (segs[i].gap) continue;
+        PhaseOutcome o;
+        o.duration_s = segs[i].end_s - segs[i].start_s;
+        double end = segs[i].end_s;
+        if (i + 1 < segs.size() && segs[i + 1].gap) {
+          o.gap_s = segs[i + 1].end_s - segs[i + 1].start_s;
+          end = segs[i + 1].end_s;
+        }
+        o.after_s = std::max(total - end, 0.0);
+        o.weight = 1.0 / (static_cast<double>(proc.annotations.size()) * visits[segs[i].phase]);
+        acc[segs[i].phase].outcomes.push_back(o);
+      }
       std::set<std::string> seen;
       std::vector<std::pair<std::string, double>> logs;
       for (const auto& s : segs) {
@@ -69,6 +128,7 @@ ProcedureModel LearnProcedureModel(const std::vector<AnnotatedProcedure>& proced
         logs.emplace_back(s.phase, std::log(std::max(s.end_s - s.start_s, 1.0)));
       }
       logs_per_annotation.push_back(std::move(logs));
+      annotation_weight.push_back(1.0 / static_cast<double>(proc.annotations.size()));
     }
   if (totals.empty()) throw std::invalid_argument("no annotated procedure to learn '" + name + "' from");
 
@@ -93,6 +153,7 @@ ProcedureModel LearnProcedureModel(const std::vector<AnnotatedProcedure>& proced
     p.presence = std::min(1.0, a.occurrences / n_ann);
     p.gap_presence = std::min(1.0, static_cast<double>(a.gaps.size()) / static_cast<double>(a.durations.size()));
     if (!a.gaps.empty()) p.gap = LogNormal::Fit(a.gaps, options.min_log_sd);
+    p.outcomes = a.outcomes;
     model.phases.push_back(std::move(p));
   }
   // Pace effect by one-way random-effects ANOVA on log durations: between-procedure variance of the mean
@@ -126,6 +187,7 @@ ProcedureModel LearnProcedureModel(const std::vector<AnnotatedProcedure>& proced
     between /= static_cast<double>(means.size() - 1);
     model.procedure_effect_sd = std::sqrt(std::max(between - within / within_n / nbar, 0.0));
   }
+  model.log_correlation = LogCorrelation(model, logs_per_annotation, annotation_weight);
   model.total = LogNormal::Fit(totals, options.min_log_sd);
   double sum = 0;
   for (double t : totals) sum += t;

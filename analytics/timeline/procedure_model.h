@@ -14,6 +14,15 @@
 
 namespace st::analytics {
 
+// What followed one occurrence of a phase in one learned annotation: the empirical remaining-time
+// prediction (empirical_remaining.h) conditions these on the time already spent.
+struct PhaseOutcome {
+  double duration_s = 0.0;  // of the phase occurrence
+  double gap_s = 0.0;       // unlabelled time right after it (0 when none)
+  double after_s = 0.0;     // from the end of that gap to the procedure end
+  double weight = 1.0;      // 1 / (annotations of its procedure x occurrences in the annotation)
+};
+
 struct PhaseModel {
   std::string name;
   LogNormal duration{5.0, 0.8};  // seconds of work in the phase
@@ -23,6 +32,8 @@ struct PhaseModel {
   // Probability that an instrument of each type is in use during a phase step (types as in the
   // instrument catalog: grasper, hook, clip_applier, scissors, irrigator, bipolar, specimen_bag, ...).
   std::map<std::string, double> signature;
+  // Every learned occurrence; empty in a model written by hand (then only the parametric laws serve).
+  std::vector<PhaseOutcome> outcomes;
 };
 
 struct ProcedureModel {
@@ -34,6 +45,18 @@ struct ProcedureModel {
   double procedure_effect_sd = 0.0;
   LogNormal total{7.5, 0.5};       // whole procedure, first instrument in to last out, seconds
   double mean_total_s = 1800.0;    // arithmetic mean of the learned totals (the naive baseline's figure)
+  // Correlation of the log durations of phases i and j (first occurrences, per procedure), estimated
+  // pairwise from the procedures having both; empty when not learned. Used, scaled by
+  // correlation_weight in [0, 1] (0 = phases independent), to condition the phases still to come on
+  // the completed ones (remaining_time.h); the weight is set by LearnValidatedModel.
+  std::vector<std::vector<double>> log_correlation;
+  double correlation_weight = 0.0;
+  // Duration laws as log-normal kernel mixtures over the phase outcomes, bandwidth this times
+  // Silverman's (remaining_time.cpp); 0 = the fitted log-normals. Set by LearnValidatedModel.
+  double kernel_bandwidth_scale = 0.0;
+  // Predict the remaining time from the phase outcomes (empirical_remaining.h) instead of the log-normal
+  // sum; set by LearnValidatedModel when an inner leave-one-out finds it better. Needs outcomes.
+  bool empirical_remaining = false;
 
   int PhaseIndex(const std::string& phase) const;  // -1 when absent
   std::string Check() const;                       // empty when usable, else what is wrong
@@ -48,7 +71,8 @@ struct ModelLearningOptions {
 };
 
 // Learns phases, order (by mean relative start), durations, presence, gaps and the pace effect from
-// annotated procedures; each annotation counts as one sample. Signatures are left empty.
+// annotated procedures; each annotation counts as one sample. Records every phase occurrence's
+// outcome (each procedure weighs one in total). Signatures are left empty.
 // Throws std::invalid_argument when there is nothing to learn from.
 ProcedureModel LearnProcedureModel(const std::vector<AnnotatedProcedure>& procedures, const std::string& name,
                                    const ModelLearningOptions& options = {});

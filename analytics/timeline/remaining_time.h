@@ -32,6 +32,7 @@ struct TimelinePosition {
 struct RemainingMoments {
   double mean_s = 0.0;
   double variance_s2 = 0.0;
+  double third_s3 = 0.0;  // third central moment (cumulant), s^3; 0 = unknown, two-moment summary
 };
 
 struct RemainingTime {
@@ -46,16 +47,30 @@ struct RemainingTimeOptions {
   double interval = 0.8;
   // Residual spread floor of one phase after the pace effect is taken out (log units).
   double min_within_log_sd = 0.15;
+  // Empirical prediction (empirical_remaining.h, for models with empirical_remaining set): weight of the
+  // parametric-residual prior, in procedures (1 = as much as one more learned procedure), and the number
+  // of probabilities the parametric residual is sampled at.
+  double empirical_prior_weight = 1.0;
+  // Summarise the sum by a shifted log-normal matching its skewness too (true), or by the log-normal of
+  // its mean and variance (false). The three-moment fit barely moves the error (POEM ratio 0.760 against
+  // 0.762, Cholec80 0.688 against 0.686) and its 80 % interval covers less (0.77 / 0.62 against
+  // 0.82 / 0.69), so it is off by default.
+  bool match_skewness = false;
+  int empirical_prior_points = 16;
   std::string Check() const;
 };
 
+// Moments of the remaining time (of the empirical mixture when the model uses it).
 RemainingMoments PredictRemainingMoments(const ProcedureModel& model, const TimelinePosition& position,
                                          const RemainingTimeOptions& options = {});
+// The log-normal sum of the file comment, whatever the model's empirical_remaining says.
+RemainingMoments ParametricRemainingMoments(const ProcedureModel& model, const TimelinePosition& position,
+                                            const RemainingTimeOptions& options = {});
 RemainingTime SummariseRemaining(const RemainingMoments& moments, const RemainingTimeOptions& options = {});
-inline RemainingTime PredictRemaining(const ProcedureModel& model, const TimelinePosition& position,
-                                      const RemainingTimeOptions& options = {}) {
-  return SummariseRemaining(PredictRemainingMoments(model, position, options), options);
-}
+// The model's prediction: empirical (empirical_remaining.h) when the model asks for it and has outcomes
+// for the position, else the log-normal sum summarised by SummariseRemaining.
+RemainingTime PredictRemaining(const ProcedureModel& model, const TimelinePosition& position,
+                               const RemainingTimeOptions& options = {});
 // Moments of a mixture (weights need not sum to one; they are normalised).
 RemainingMoments MixRemaining(const std::vector<std::pair<double, RemainingMoments>>& parts);
 

@@ -28,6 +28,10 @@ int EvalPhases(const std::vector<std::string>& argv) {
       .option("lengths", "FILE", "video lengths CSV (ID, video_len in frames at 25 fps): the procedure ends at the video end")
       .option("overrun-percentile", "P", "phase overrun percentile", "90")
       .option("finish-lead", "S", "about-to-finish lead, seconds", "900")
+      .option("remaining", "METHOD", "remaining-time prediction: select (log-normal sum with or without the pace effect, by inner leave-one-out), select-all (also the empirical, correlated and kernel ones), or one of those forced",
+              "select")
+      .flag("match-skewness", "summarise the log-normal sum by a shifted log-normal of its skewness too")
+      .option("empirical-prior", "W", "weight of the parametric residual in the empirical prediction, procedures", "1")
       .option("save-model", "FILE", "also write the model learned from every procedure to FILE");
   args.parse(argv);
   std::map<std::string, double> lengths;
@@ -36,11 +40,23 @@ int EvalPhases(const std::vector<std::string>& argv) {
   an::ReplayOptions options;
   options.anomalies.overrun_percentile = args.get_double("overrun-percentile");
   options.anomalies.finish_lead_s = args.get_double("finish-lead");
-  const an::LeaveOneOutResult r = an::EvaluateLeaveOneOut(procs, options);
+  options.remaining.empirical_prior_weight = args.get_double("empirical-prior");
+  options.remaining.match_skewness = args.is_set("match-skewness");
+  an::PaceSelectionOptions selection;
+  const std::string method = args.get("remaining");
+  if (method == "select-all") selection.method = an::RemainingMethod::kSelectAll;
+  else if (method == "empirical") selection.method = an::RemainingMethod::kEmpirical;
+  else if (method == "correlated") selection.method = an::RemainingMethod::kCorrelated;
+  else if (method == "kernel") selection.method = an::RemainingMethod::kKernel;
+  else if (method != "select") throw st::cli::UsageError("--remaining must be select, select-all, empirical, correlated or kernel, not '" + method + "'");
+  const an::LeaveOneOutResult r = an::EvaluateLeaveOneOut(procs, options, {}, selection);
   json starts = json::array();
   for (const auto& s : r.phase_starts)
     starts.push_back({{"phase", s.phase}, {"count", s.count}, {"mae_s", s.mae_s}, {"mean_error_s", s.mean_error_s},
                       {"baseline_mae_s", s.baseline_mae_s}});
+  json segments = json::object();
+  for (const auto& [name, seg] : r.segments)
+    segments[name] = {{"seconds", seg.seconds}, {"mae_s", seg.mae_s}, {"baseline_mae_s", seg.baseline_mae_s}};
   json per_procedure = json::array();
   for (const auto& p : r.per_procedure)
     per_procedure.push_back({{"id", p.id}, {"annotations", p.annotations}, {"duration_s", p.duration_s},
@@ -56,7 +72,11 @@ int EvalPhases(const std::vector<std::string>& argv) {
   out["interval"] = options.remaining.interval;
   out["interval_coverage"] = r.interval_coverage;
   out["folds_keeping_pace_effect"] = r.pace_kept;
+  out["remaining"] = method;
+  out["match_skewness"] = options.remaining.match_skewness;
+  out["folds_choosing"] = r.chosen;
   out["phase_start_errors"] = starts;
+  out["segment_errors"] = segments;
   out["anomalies"] = r.alert_counts;
   out["per_procedure"] = per_procedure;
   out["procedure_span"] = args.has("lengths")
@@ -64,7 +84,7 @@ int EvalPhases(const std::vector<std::string>& argv) {
                               : "first phase start to the end of the last annotated phase";
   std::cout << out.dump(2) << "\n";
   if (const auto f = args.get_optional("save-model")) {
-    const auto all = an::LearnValidatedModel(procs, "learned", {}, options);
+    const auto all = an::LearnValidatedModel(procs, "learned", {}, options, selection);
     st::server::WriteProcedureModel(all.model, *f);
   }
   return 0;
