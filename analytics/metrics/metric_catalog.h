@@ -17,6 +17,10 @@ struct MetricInfo {
   Better better;        // direction of skill; kNeither is not used for advice
   std::string label;    // short human name, e.g. "path length"
   std::string advice;   // what to practise when behind
+  // Whether skill cohorts use it as a feature (analytics/scoring/cohort.h). A metric enters cohorts once
+  // labelled data show it helps: the grasp counts lowered JIGSAWS leave-one-supertrial-out accuracy on
+  // Needle_Passing from 0.9 to 0.8, so they are reported but not scored.
+  bool cohort_feature = true;
 };
 
 const std::vector<MetricInfo>& MetricCatalog();

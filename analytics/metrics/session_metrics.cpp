@@ -18,6 +18,7 @@ namespace st::analytics {
 std::string SessionMetricsOptions::Check() const {
   if (auto why = trajectory.Check(); !why.empty()) return "trajectory: " + why;
   if (auto why = metrics.Check(); !why.empty()) return "metrics: " + why;
+  if (auto why = grasp.Check(); !why.empty()) return "grasp: " + why;
   if (max_threads < 0) return "max_threads must not be negative";
   return {};
 }
@@ -124,6 +125,20 @@ SessionMetrics ComputeSessionMetrics(const std::vector<InstrumentTrack>& tracks,
     last = std::max(last, tracks[i].t_us.back());
   }
   std::map<std::string, double> values = Summarise(out.instruments, out.instruments.empty() ? 0 : last - first);
+  int grasps = 0;
+  double grasp_time_s = 0;
+  bool any_gripper = false;
+  for (const auto& track : tracks) {
+    if (std::none_of(track.gripper_rad.begin(), track.gripper_rad.end(), [](double g) { return std::isfinite(g); })) continue;
+    const GraspMetrics g = ComputeGrasps(track.t_us, track.gripper_rad, options.grasp);
+    any_gripper = true;
+    grasps += g.grasps;
+    grasp_time_s += g.grasp_time_s;
+  }
+  if (any_gripper) {
+    values["grasps"] = grasps;
+    values["grasp_time_s"] = grasp_time_s;
+  }
   if (hand_trajectory[0] && hand_trajectory[1]) {
     const bool in_order = hand[0] < hand[1];
     out.bimanual = ComputeBimanual(*hand_trajectory[in_order ? 0 : 1], *hand_trajectory[in_order ? 1 : 0]);

@@ -8,7 +8,8 @@
 // and idle time are sums); economy of motion and mean speed are path- and time-ratios of the sums; peak
 // speed is the maximum; the other intensive measures are means weighted by tracked time. Bimanual measures
 // are those of the two ports tracked longest. A value that cannot be computed (no axis, no gripper, no
-// second hand, no EEG) is absent from the summary.
+// second hand, no EEG) is absent from the summary. Grasps (grasp.h) are counted and timed per instrument
+// that reports its jaw opening, and summed.
 // Thread-safety: plain values and free functions; safe from any thread.
 #pragma once
 #include <optional>
@@ -17,6 +18,7 @@
 
 #include "analytics/metrics/attention.h"
 #include "analytics/metrics/bimanual.h"
+#include "analytics/metrics/grasp.h"
 #include "analytics/metrics/instrument_metrics.h"
 #include "analytics/samples/instrument_sample.h"
 #include "analytics/trajectory/track.h"
@@ -27,6 +29,7 @@ namespace st::analytics {
 struct SessionMetricsOptions {
   TrajectoryOptions trajectory;
   MetricsOptions metrics;
+  GraspOptions grasp;
   // Instruments are independent: up to this many are processed at once on their own threads (0: one per
   // hardware thread). Results do not depend on it.
   int max_threads = 0;

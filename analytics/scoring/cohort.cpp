@@ -63,8 +63,9 @@ Cohort BuildCohort(const std::string& task, const std::vector<LabelledTrial>& tr
   Cohort c;
   c.task = task;
   for (const auto& t : trials) c.trials.push_back(t.name);
-  // Features: catalogue metrics every trial has; logs for positive metrics with a unit.
+  // Features: catalogue cohort features every trial has; logs for positive metrics with a unit.
   for (const MetricInfo& info : MetricCatalog()) {
+    if (!info.cohort_feature) continue;
     bool all = true, positive = true;
     double smallest = INFINITY;
     for (const auto& t : trials) {
