@@ -185,13 +185,14 @@ TEST_CASE("corner dilation moves each corner as the silhouette's edges move outw
     std::array<Eigen::Vector2d, 12> in = px, want = grown;
     if (reversed) std::reverse(in.begin(), in.end()), std::reverse(want.begin(), want.end());
     const auto d = CornerDilation(in);
-    for (size_t k = 0; k < 12; ++k) CHECK((in[k] + d[k] - want[k]).norm() < 1e-9);
+    for (size_t k = 0; k < 12; ++k) CHECK((in[k] + d[k][0] + d[k][1] - want[k]).norm() < 1e-9);
   }
 }
 
-TEST_CASE("a dilated print is not taken for perspective: the shared dilation is estimated", "[vision][pose][dilation]") {
-  // Crosses seen 0.3 px larger all round (ink spread, a blurred outline), from tilted cameras: with the
-  // dilation estimated the pose is as good as from an exact print; without it, scale and tilt take it up.
+TEST_CASE("a dilated print is not taken for perspective: the dilations are estimated", "[vision][pose][dilation]") {
+  // Crosses whose four arms are seen 0.1 to 0.4 px larger all round by their colour (ink spread, a
+  // blurred outline), from tilted cameras: with the dilations estimated the pose is as good as from an
+  // exact print; without them, scale and tilt take them up.
   const PinholeCamera camera = StandardCamera();
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> depth(1100, 1700), offset(-300, 300), yaw(-M_PI, M_PI), tilt(-0.35, 0.35);
@@ -215,12 +216,19 @@ TEST_CASE("a dilated print is not taken for perspective: the shared dilation is 
         if (!inside) continue;
         const auto dilation = CornerDilation(px);
         const int group = static_cast<int>(obs.size() / 12);
-        for (size_t k = 0; k < 12; ++k)
-          obs.push_back({corners[k], px[k] + 0.3 * dilation[k] + Eigen::Vector2d(noise(rng), noise(rng)), group, dilation[k]});
+        // Edge e's arm (as in the cross poster): arm k's end 3k, its side 3k + 1, arm k + 1's side 3k + 2.
+        auto arm = [](int e) { return e % 3 == 2 ? (e / 3 + 1) % 4 : e / 3; };
+        for (int k = 0; k < 12; ++k) {
+          PlanarCorrespondence p{corners[static_cast<size_t>(k)], px[static_cast<size_t>(k)], group, dilation[static_cast<size_t>(k)], {arm((k + 11) % 12), arm(k)}};
+          for (int j = 0; j < 2; ++j) p.observed_px += 0.1 * (1 + p.dilation_class[static_cast<size_t>(j)]) * p.dilation_px[static_cast<size_t>(j)];
+          p.observed_px += Eigen::Vector2d(noise(rng), noise(rng));
+          obs.push_back(p);
+        }
       }
     if (obs.size() < 48) continue;
     std::vector<PlanarCorrespondence> exact = obs;  // the same noise on an exact print
-    for (auto& p : exact) p.observed_px -= 0.3 * p.dilation_px;
+    for (auto& p : exact)
+      for (int j = 0; j < 2; ++j) p.observed_px -= 0.1 * (1 + p.dilation_class[static_cast<size_t>(j)]) * p.dilation_px[static_cast<size_t>(j)];
     const TrocarPose exact_pose = EstimatePlanarPose(exact, camera);
     REQUIRE(exact_pose.valid());
     exact_mm.push_back(PositionErrorMm(exact_pose.room_from_camera, truth));

@@ -122,7 +122,7 @@ std::optional<std::array<Eigen::Vector2d, 12>> RefineCrossCorners(const cv::Mat&
   return out;
 }
 
-std::array<Eigen::Vector2d, 12> CornerDilation(const std::array<Eigen::Vector2d, 12>& corners) {
+std::array<std::array<Eigen::Vector2d, 2>, 12> CornerDilation(const std::array<Eigen::Vector2d, 12>& corners) {
   double area2 = 0;
   for (int k = 0; k < 12; ++k) {
     const Eigen::Vector2d& a = corners[static_cast<size_t>(k)];
@@ -134,12 +134,14 @@ std::array<Eigen::Vector2d, 12> CornerDilation(const std::array<Eigen::Vector2d,
     const Eigen::Vector2d d = (corners[static_cast<size_t>((from + 1) % 12)] - corners[static_cast<size_t>(from)]).normalized();
     return Eigen::Vector2d(outward_sign * d.y(), -outward_sign * d.x());
   };
-  std::array<Eigen::Vector2d, 12> out;
+  std::array<std::array<Eigen::Vector2d, 2>, 12> out;
   for (int k = 0; k < 12; ++k) {
     Eigen::Matrix2d n;
     n.row(0) = normal((k + 11) % 12).transpose();
     n.row(1) = normal(k).transpose();
-    out[static_cast<size_t>(k)] = std::abs(n.determinant()) > 0.2 ? Eigen::Vector2d(n.inverse() * Eigen::Vector2d::Ones()) : Eigen::Vector2d::Zero();
+    const bool ok = std::abs(n.determinant()) > 0.2;
+    const Eigen::Matrix2d inverse = ok ? Eigen::Matrix2d(n.inverse()) : Eigen::Matrix2d::Zero();
+    out[static_cast<size_t>(k)] = {inverse.col(0), inverse.col(1)};
   }
   return out;
 }

@@ -45,10 +45,11 @@ std::optional<std::array<Eigen::Vector2d, 12>> RefineCrossCorners(const cv::Mat&
                                                                   const std::array<Eigen::Vector2d, 12>& vertices,
                                                                   const CrossEdgeOptions& options = {});
 
-// How each corner of a 12-sided silhouette moves when both its edges move one pixel outwards (a dilated
-// print, PlanarCorrespondence::dilation_px): the b with b.n1 = b.n2 = 1 for the two edges' outward
-// normals, sqrt(2) along the bisector at a right angle, outwards at a convex corner and inwards at a
-// concave one. Zero for a corner whose edges are nearly parallel. Corners in order, either orientation.
-std::array<Eigen::Vector2d, 12> CornerDilation(const std::array<Eigen::Vector2d, 12>& corners);
+// How each corner of a 12-sided silhouette moves when one of its two edges moves one pixel outwards (a
+// dilated print, PlanarCorrespondence::dilation_px), first for the edge ending at it, then for the edge
+// starting at it: the columns of [n1^T; n2^T]^-1 for the edges' outward normals. Both together move a
+// right-angled corner sqrt(2) along its bisector, outwards at a convex corner and inwards at a concave
+// one. Zero for a corner whose edges are nearly parallel. Corners in order, either orientation.
+std::array<std::array<Eigen::Vector2d, 2>, 12> CornerDilation(const std::array<Eigen::Vector2d, 12>& corners);
 
 }  // namespace st::vision

@@ -292,9 +292,18 @@ std::vector<DetectedCross> CrossTarget::TrackCrosses(const cv::Mat& image, const
 std::vector<PlanarCorrespondence> CrossTarget::ToCorrespondences(const std::vector<DetectedCross>& crosses) const {
   std::vector<PlanarCorrespondence> out;
   out.reserve(crosses.size() * 12);
+  // Edge e runs from corner e to corner e + 1: arm k's end (3k), its side to the concave corner (3k + 1)
+  // and arm k + 1's side from it (3k + 2). Each edge's dilation is its arm colour's.
+  static_assert(kDilationClasses == kPaletteSize, "one dilation per palette colour");
+  auto arm_of_edge = [](int e) { return e % 3 == 2 ? (e / 3 + 1) % 4 : e / 3; };
   for (const auto& c : crosses) {
     const auto dilation = CornerDilation(c.corners_px);
-    for (int k = 0; k < 12; ++k) out.push_back({silhouettes_[c.cross_id][k], c.corners_px[k], c.cross_id, dilation[static_cast<size_t>(k)]});
+    const auto& colours = map_.crosses[static_cast<size_t>(c.cross_id)].arm_colours;
+    for (int k = 0; k < 12; ++k) {
+      PlanarCorrespondence p{silhouettes_[c.cross_id][k], c.corners_px[k], c.cross_id, dilation[static_cast<size_t>(k)], {}};
+      p.dilation_class = {colours[static_cast<size_t>(arm_of_edge((k + 11) % 12))], colours[static_cast<size_t>(arm_of_edge(k))]};
+      out.push_back(p);
+    }
   }
   return out;
 }

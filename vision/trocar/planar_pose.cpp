@@ -11,8 +11,9 @@
 // Cost: sum_i huber(|r_i|^2) + cauchy(|r_rot|^2 + |r_pos|^2), minimised by Levenberg-Marquardt from
 // each of the two solutions of IPPE (Collins and Bartoli 2014) on undistorted points; a flat target seen
 // at a small angle has two poses that fit nearly as well, so both are refined and compared.
-// Silhouette dilation: one more unknown delta (px) shared by every point, seen at observed - delta b_i
-// (b_i = PlanarCorrespondence::dilation_px), with the prior residual delta sigma_px / sigma_delta.
+// Silhouette dilations: kDilationClasses more unknowns delta_k (px), point i seen at
+// observed - sum_j delta_{k_ij} b_ij over its two edges j (PlanarCorrespondence::dilation_px and
+// dilation_class), each with the prior residual delta_k sigma_px / sigma_delta.
 // Covariance: (J^T J / sigma^2 + J_prior^T J_prior)^-1 at the optimum, sigma^2 the inlier residual
 // variance, marginalised over delta, mapped from the angle-axis parameters to a room-frame rotation
 // increment.
@@ -50,9 +51,9 @@ namespace {
 
 // The reprojection residuals of one group of target points (a cross: 12 points, 24 residuals).
 struct TargetGroupResidual {
-  TargetGroupResidual(std::vector<Eigen::Vector3d> p, std::vector<Eigen::Vector2d> obs, std::vector<Eigen::Vector2d> dilation,
+  TargetGroupResidual(std::vector<Eigen::Vector3d> p, std::vector<Eigen::Vector2d> obs, std::vector<PlanarCorrespondence> edges,
                       const PinholeCamera* cam)
-      : p_in_room(std::move(p)), observed_px(std::move(obs)), dilation_px(std::move(dilation)), camera(cam) {}
+      : p_in_room(std::move(p)), observed_px(std::move(obs)), edges(std::move(edges)), camera(cam) {}
 
   template <typename T>
   bool operator()(const T* const angle_axis, const T* const centre_mm, const T* const dilation, T* residual) const {
@@ -67,22 +68,27 @@ struct TargetGroupResidual {
       if (p_in_camera[2] <= T(1e-6)) return false;  // behind the camera: reject the step
       T px[2];
       camera->project(p_in_camera, px);
-      residual[2 * i] = px[0] + dilation[0] * dilation_px[i].x() - T(observed_px[i].x());
-      residual[2 * i + 1] = px[1] + dilation[0] * dilation_px[i].y() - T(observed_px[i].y());
+      for (int j = 0; j < 2; ++j) {
+        const T& delta = dilation[edges[i].dilation_class[static_cast<size_t>(j)]];
+        px[0] += delta * edges[i].dilation_px[static_cast<size_t>(j)].x();
+        px[1] += delta * edges[i].dilation_px[static_cast<size_t>(j)].y();
+      }
+      residual[2 * i] = px[0] - T(observed_px[i].x());
+      residual[2 * i + 1] = px[1] - T(observed_px[i].y());
     }
     return true;
   }
 
   static ceres::CostFunction* Create(std::vector<Eigen::Vector3d> p, std::vector<Eigen::Vector2d> obs,
-                                     std::vector<Eigen::Vector2d> dilation, const PinholeCamera* cam) {
+                                     std::vector<PlanarCorrespondence> edges, const PinholeCamera* cam) {
     const int residuals = 2 * static_cast<int>(p.size());
-    return new ceres::AutoDiffCostFunction<TargetGroupResidual, ceres::DYNAMIC, 3, 3, 1>(
-        new TargetGroupResidual(std::move(p), std::move(obs), std::move(dilation), cam), residuals);
+    return new ceres::AutoDiffCostFunction<TargetGroupResidual, ceres::DYNAMIC, 3, 3, kDilationClasses>(
+        new TargetGroupResidual(std::move(p), std::move(obs), std::move(edges), cam), residuals);
   }
 
   std::vector<Eigen::Vector3d> p_in_room;
   std::vector<Eigen::Vector2d> observed_px;
-  std::vector<Eigen::Vector2d> dilation_px;
+  std::vector<PlanarCorrespondence> edges;  // for their dilation terms
   const PinholeCamera* camera;
 };
 
@@ -139,11 +145,11 @@ struct MotionPriorResidual {
   Eigen::Matrix<double, 6, 6> sqrt_information;
 };
 
-// The prior on the shared silhouette dilation, on the pixel scale of the data terms.
+// The prior on the silhouette dilations, on the pixel scale of the data terms.
 struct DilationPriorResidual {
   template <typename T>
   bool operator()(const T* const dilation, T* residual) const {
-    residual[0] = dilation[0] * T(weight);
+    for (int k = 0; k < kDilationClasses; ++k) residual[k] = dilation[k] * T(weight);
     return true;
   }
   double weight;
@@ -172,7 +178,7 @@ Eigen::Matrix3d IncrementFromAngleAxis(const double* w) {
 struct Candidate {
   double angle_axis[3];
   double centre_mm[3];
-  double dilation_px = 0;
+  double dilation_px[kDilationClasses] = {};
   double cost = 0;        // total, including the prior
   bool ok = false;
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
@@ -198,29 +204,34 @@ void Refine(Candidate& c, const std::vector<PlanarCorrespondence>& points, const
     groups[points[i].group >= 0 ? points[i].group : -1 - static_cast<int>(i)].push_back(i);
   std::vector<ceres::ResidualBlockId> data_blocks;
   bool dilated = false;
-  for (const auto& p : points) dilated = dilated || !p.dilation_px.isZero();
+  for (const auto& p : points) {
+    dilated = dilated || !p.dilation_px[0].isZero() || !p.dilation_px[1].isZero();
+    for (const int k : p.dilation_class)
+      if (k < 0 || k >= kDilationClasses) throw std::invalid_argument("planar pose: a dilation class must be in [0, kDilationClasses)");
+  }
   dilated = dilated && options.dilation_sigma_px > 0;
-  c.dilation_px = 0;
+  for (double& d : c.dilation_px) d = 0;
   for (const auto& [id, members] : groups) {
     std::vector<Eigen::Vector3d> p;
-    std::vector<Eigen::Vector2d> obs, dilation;
+    std::vector<Eigen::Vector2d> obs;
+    std::vector<PlanarCorrespondence> edges;
     for (const std::size_t i : members) {
       p.push_back(points[i].p_in_room);
       obs.push_back(points[i].observed_px);
-      dilation.push_back(points[i].dilation_px);
+      edges.push_back(points[i]);
     }
     // The Huber threshold on a group's squared norm grows with its size, so that a group of inliers at
     // huber_px each sits at the threshold whatever its size.
     const double a = options.huber_px * std::sqrt(static_cast<double>(members.size()));
-    data_blocks.push_back(problem.AddResidualBlock(TargetGroupResidual::Create(std::move(p), std::move(obs), std::move(dilation), &camera),
-                                                   new ceres::HuberLoss(a), c.angle_axis, c.centre_mm, &c.dilation_px));
+    data_blocks.push_back(problem.AddResidualBlock(TargetGroupResidual::Create(std::move(p), std::move(obs), std::move(edges), &camera),
+                                                   new ceres::HuberLoss(a), c.angle_axis, c.centre_mm, c.dilation_px));
   }
   if (dilated) {
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<DilationPriorResidual, 1, 1>(
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<DilationPriorResidual, kDilationClasses, kDilationClasses>(
                                  new DilationPriorResidual{options.point_sigma_px / options.dilation_sigma_px}),
-                             nullptr, &c.dilation_px);
+                             nullptr, c.dilation_px);
   } else {
-    problem.SetParameterBlockConstant(&c.dilation_px);
+    problem.SetParameterBlockConstant(c.dilation_px);
   }
   ceres::ResidualBlockId prior_block = nullptr;
   double scale_px_of_prior = 1.0;
@@ -262,24 +273,28 @@ void Refine(Candidate& c, const std::vector<PlanarCorrespondence>& points, const
   c.cost = summary.final_cost;
   c.inliers = inliers;
   c.rms_px = inliers > 0 ? std::sqrt(ss_inliers / inliers) : std::sqrt(ss / std::max<std::size_t>(1, residuals.size() / 2));
-  // J^T J from the sparse Jacobian (rows: residuals, columns: 3 rotation + 3 centre, then the dilation
-  // unless it is held constant).
-  Eigen::Matrix<double, 7, 7> JtJ = Eigen::Matrix<double, 7, 7>::Zero();
+  // J^T J from the sparse Jacobian (rows: residuals, columns: 3 rotation + 3 centre, then the dilations
+  // unless they are held constant).
+  constexpr int kN = 6 + kDilationClasses;
+  using Square = Eigen::Matrix<double, kN, kN>;
+  Square JtJ = Square::Zero();
   for (int r = 0; r < jacobian.num_rows; ++r) {
-    Eigen::Matrix<double, 7, 1> row = Eigen::Matrix<double, 7, 1>::Zero();
+    Eigen::Matrix<double, kN, 1> row = Eigen::Matrix<double, kN, 1>::Zero();
     for (int k = jacobian.rows[r]; k < jacobian.rows[r + 1]; ++k)
-      if (jacobian.cols[k] < 7) row[jacobian.cols[k]] = jacobian.values[k];
+      if (jacobian.cols[k] < kN) row[jacobian.cols[k]] = jacobian.values[k];
     JtJ += row * row.transpose();
   }
-  const int dof = std::max(1, 2 * static_cast<int>(points.size()) - 6 - (dilated ? 1 : 0));
+  const int dof = std::max(1, 2 * static_cast<int>(points.size()) - 6 - (dilated ? kDilationClasses : 0));
   const double sigma2 = std::max(ss_inliers, 1e-12) / dof;
-  Eigen::Matrix<double, 7, 7> information = JtJ / sigma2;
-  if (dilated) {
-    information(6, 6) += 1.0 / (options.dilation_sigma_px * options.dilation_sigma_px);
-  } else {
-    information.row(6).setZero();
-    information.col(6).setZero();
-    information(6, 6) = 1.0;  // a constant dilation: the pose's marginal is its own block
+  Square information = JtJ / sigma2;
+  for (int k = 6; k < kN; ++k) {
+    if (dilated) {
+      information(k, k) += 1.0 / (options.dilation_sigma_px * options.dilation_sigma_px);
+    } else {
+      information.row(k).setZero();
+      information.col(k).setZero();
+      information(k, k) = 1.0;  // constant dilations: the pose's marginal is its own block
+    }
   }
   if (prior_block) {
     eval.residual_blocks = {prior_block};
@@ -291,8 +306,8 @@ void Refine(Candidate& c, const std::vector<PlanarCorrespondence>& points, const
       information.topLeftCorner<6, 6>() += row * row.transpose() / (scale_px_of_prior * scale_px_of_prior);
     }
   }
-  Eigen::FullPivLU<Eigen::Matrix<double, 7, 7>> lu(information);
-  if (lu.rank() < 7) return;
+  Eigen::FullPivLU<Square> lu(information);
+  if (lu.rank() < kN) return;
   // From the angle-axis parameters to the room-frame increment of TrocarPose::covariance.
   Eigen::Matrix<double, 6, 6> B = Eigen::Matrix<double, 6, 6>::Identity();
   B.topLeftCorner<3, 3>() = IncrementFromAngleAxis(c.angle_axis);

@@ -3,6 +3,7 @@
 // Thread-safety: free function on values; safe from any thread.
 #pragma once
 #include <Eigen/Core>
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,13 +20,19 @@ struct PlanarCorrespondence {
   // a whole, since what goes wrong (a misread code, an occluder) goes wrong for the whole feature. -1 puts
   // the point in a group of its own.
   int group = -1;
-  // How the observed point moves, pixels, when its feature's silhouette is seen one pixel larger all
-  // round; zero for a point without one (an ArUco corner). A printed silhouette is seen dilated by ink
-  // spread and by the blur of its thin dark outline against the colour inside; the corners of a cross
-  // move by this apart, and convex and concave corners move in opposite directions, which a pose cannot
-  // mimic, so the solve estimates one dilation shared by every point instead of taking it for perspective.
-  Eigen::Vector2d dilation_px = Eigen::Vector2d::Zero();
+  // How the observed point moves, pixels, when each of the two edges that make it is seen one pixel
+  // further out, and which of the kDilationClasses dilations each edge takes; zero for a point without
+  // edges (an ArUco corner). A printed silhouette is seen dilated by ink spread and by the blur of its thin
+  // dark outline against the colour inside, so by an amount that depends on that colour; the corners of a
+  // cross move by this apart, and convex and concave corners move in opposite directions, which a pose
+  // cannot mimic, so the solve estimates the dilations shared by every edge of a class instead of taking
+  // them for perspective.
+  std::array<Eigen::Vector2d, 2> dilation_px = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  std::array<int, 2> dilation_class = {0, 0};
 };
+
+// Dilation classes of PlanarCorrespondence: the cross poster uses one per palette colour.
+constexpr int kDilationClasses = 6;
 
 // Where the previous frames say the camera should be now, and how far it may plausibly have moved.
 // A soft prior: a frame that disagrees strongly (a bump, a loss and re-acquisition) follows the data.
@@ -56,7 +63,7 @@ struct PlanarPoseOptions {
   // Points whose final residual is above this are not inliers (they still enter the robust fit).
   double inlier_px = 3.0;
   int max_iterations = 25;
-  // 1-sigma prior on the shared silhouette dilation (PlanarCorrespondence::dilation_px), pixels: blur
+  // 1-sigma prior on each silhouette dilation (PlanarCorrespondence::dilation_px), pixels: blur
   // against a ~1.5 px outline shifts an edge by a few hundredths of a pixel, ink spread by up to a few
   // tenths. 0 turns the estimate off.
   double dilation_sigma_px = 0.5;
