@@ -27,6 +27,32 @@ Eigen::Vector3d PlaneNormal(const PinholeCamera& camera, const ImageLine& line) 
   return a.cross(b).normalized();
 }
 
+// The tip as one physical point of both channels. Each channel's tip is found on its own and the two may
+// sit at different places along the shaft (a specular, a jaw edge), which a 5 mm baseline turns into
+// centimetres of depth. The axis lines, by contrast, agree: each spans a plane through its camera centre
+// that holds the 3D axis. So the left tip's ray is cut with the right axis plane, the right tip's ray with
+// the left axis plane, and the tip is the mean of both cuts (each on the 3D axis, at its own channel's tip).
+// The cut is ill-conditioned when the axis plane is close to the tip's epipolar plane (the plane of both
+// camera centres and the ray: a shaft along the epipolar lines); then nullopt, and the caller
+// triangulates the tips as they are.
+std::optional<Eigen::Vector3d> TipOnAxes(const StereoCamera& stereo, const Eigen::Vector2d& left_tip,
+                                         const Eigen::Vector2d& right_tip, const ImageLine& left_axis,
+                                         const ImageLine& right_axis, double min_epipolar_deg) {
+  const Eigen::Isometry3d left_from_right = stereo.right_from_left.inverse();
+  const Eigen::Vector3d cr = left_from_right.translation();
+  const Eigen::Vector3d nl = PlaneNormal(stereo.left, left_axis);
+  const Eigen::Vector3d nr = left_from_right.linear() * PlaneNormal(stereo.right, right_axis);
+  const Eigen::Vector3d dl = stereo.left.ray(left_tip).normalized();
+  const Eigen::Vector3d dr = (left_from_right.linear() * stereo.right.ray(right_tip)).normalized();
+  const double min_sin = std::sin(min_epipolar_deg * kPi / 180.0);
+  const Eigen::Vector3d epipolar_l = dl.cross(cr).normalized(), epipolar_r = dr.cross(cr).normalized();
+  if (epipolar_l.cross(nr).norm() < min_sin || epipolar_r.cross(nl).norm() < min_sin) return std::nullopt;
+  const double sl = nr.dot(cr) / nr.dot(dl);   // nr . (sl dl - cr) = 0
+  const double sr = -nl.dot(cr) / nl.dot(dr);  // nl . (cr + sr dr) = 0
+  if (!(sl > 0) || !(sr > 0)) return std::nullopt;
+  return 0.5 * (sl * dl + cr + sr * dr);
+}
+
 }  // namespace
 
 std::string StereoTipTrackerOptions::Check() const {
@@ -36,6 +62,7 @@ std::string StereoTipTrackerOptions::Check() const {
   if (max_instruments < 1) return "max_instruments must be at least 1";
   if (max_misses < 0) return "max_misses must not be negative";
   if (!(hough_width_px >= 64)) return "hough_width_px must be at least 64";
+  if (!(min_epipolar_deg > 0 && min_epipolar_deg < 90)) return "min_epipolar_deg must be in (0, 90)";
   return "";
 }
 
@@ -143,7 +170,6 @@ TrackedFrame StereoTipTracker::track(const cv::Mat& left, const cv::Mat& right) 
         t.tip_px = f.l.tip_px;
       }
     }
-    t.right_tip_px = f.r.tip_px;
     t.confidence = std::clamp(f.l.length_px / diagonal, 0.0, 1.0);
     // Depth: a fitted model when given, else triangulation.
     if (options_.depth_model) {
@@ -152,8 +178,17 @@ TrackedFrame StereoTipTracker::track(const cv::Mat& left, const cv::Mat& right) 
         t.tip_in_camera_mm = PointFromDepth(stereo_.left, f.l.tip_px, *z);
       }
     } else {
-      t.tip_in_camera_mm = TriangulateMidpoint(stereo_, f.l.tip_px, f.r.tip_px);
+      t.tip_in_camera_mm =
+          TipOnAxes(stereo_, f.l.tip_px, f.r.tip_px, AxisOf(f.l), AxisOf(f.r), options_.min_epipolar_deg);
+      if (t.tip_in_camera_mm) {
+        // Both channels report the projections of the one 3D tip.
+        t.tip_px = f.l.tip_px = stereo_.left.project(*t.tip_in_camera_mm);
+        f.r.tip_px = stereo_.right.project(stereo_.right_from_left * *t.tip_in_camera_mm);
+      } else {
+        t.tip_in_camera_mm = TriangulateMidpoint(stereo_, f.l.tip_px, f.r.tip_px);
+      }
     }
+    t.right_tip_px = f.r.tip_px;
     // 3D axis: the planes of both channels' axis lines meet in it.
     const Eigen::Vector3d nl = PlaneNormal(stereo_.left, AxisOf(f.l));
     const Eigen::Isometry3d left_from_right = stereo_.right_from_left.inverse();

@@ -2,7 +2,9 @@
 // hough_shafts.h found in each channel independently, the tip at the pair's endpoints nearest the prior
 // (the last tip of the track, the image centre at initialisation), left and right pairs matched by shaft
 // angle and (for a rectified or near-rectified rig) tip row, depth from the tips by calibrated
-// triangulation or by a fitted empirical model (stereo_depth.h). The 3D axis is the intersection of the
+// triangulation or by a fitted empirical model (stereo_depth.h). Our change to the paper: triangulation
+// cuts each channel's tip ray with the other channel's axis plane, so the 3D tip is one point of the 3D
+// axis and both reported tips are its projections (the channels' own tips may lie apart along the shaft). The 3D axis is the intersection of the
 // planes spanned by each channel's axis line and its camera centre.
 //
 // Thread-safety: a StereoTipTracker keeps the previous frame's tracks; one per stream, one thread.
@@ -33,6 +35,11 @@ struct StereoTipTrackerOptions {
   // at 100 mm, so a 1 px tip error is 4 mm of depth; the paper's raw Hough endpoints are not enough.
   bool refine = true;
   BorderRefineOptions refine_options{3.0, 4.0, 48, 0.4, true};
+  // Triangulation puts the tip on the 3D axis: each channel's tip ray is cut with the other channel's axis
+  // plane unless that plane is within this angle (degrees) of the ray's epipolar plane, where the cut is
+  // ill-conditioned (a shaft along the epipolar lines) and the midpoint of the tip rays is taken instead.
+  // 10 degrees: the cut's depth error grows as 1 / sin of the angle, ~6x the image tip error there.
+  double min_epipolar_deg = 10.0;
   // Depth from an empirical model instead of triangulation, when given.
   std::optional<DepthModel> depth_model;
   std::string Check() const;
