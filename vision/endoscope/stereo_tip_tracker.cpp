@@ -62,6 +62,7 @@ std::string StereoTipTrackerOptions::Check() const {
   if (max_instruments < 1) return "max_instruments must be at least 1";
   if (max_misses < 0) return "max_misses must not be negative";
   if (!(hough_width_px >= 64)) return "hough_width_px must be at least 64";
+  if (!(max_width_ratio > 1)) return "max_width_ratio must be above 1";
   if (!(min_epipolar_deg > 0 && min_epipolar_deg < 90)) return "min_epipolar_deg must be in (0, 90)";
   return "";
 }
@@ -101,14 +102,25 @@ TrackedFrame StereoTipTracker::track(const cv::Mat& left, const cv::Mat& right) 
       if (used) continue;
       const ImageLine al = AxisOf(l);
       const Eigen::Vector2d ul = stereo_.left.undistort_px(l.tip_px);
+      // Of the right pairs within the angle and row limits, the one most alike in angle, row and width
+      // (both channels see the shaft at nearly the same depth, so at nearly the same width): the first
+      // admissible one is often a jaw edge or shadow paired with one shaft border.
+      const ShaftPair* best = nullptr;
+      double best_cost = 1e300;
       for (const ShaftPair& r : rs) {
         const ImageLine ar = AxisOf(r);
         const double angle = std::acos(std::clamp(std::abs(al.dir.dot(ar.dir)), 0.0, 1.0)) * 180.0 / kPi;
         if (angle > options_.max_angle_diff_deg) continue;
         const Eigen::Vector2d ur = stereo_.right.undistort_px(r.tip_px);
-        if (std::abs(ul.y() - ur.y()) > options_.max_row_diff_fraction * left.rows) continue;
-        return Found{l, r, track};
+        const double row = std::abs(ul.y() - ur.y()) / (options_.max_row_diff_fraction * left.rows);
+        if (row > 1.0) continue;
+        const double width = std::abs(std::log(std::max(r.separation_px, 1e-6) / std::max(l.separation_px, 1e-6)));
+        const double cost = angle / options_.max_angle_diff_deg + row + width / std::log(options_.max_width_ratio);
+        if (width > std::log(options_.max_width_ratio) || cost >= best_cost) continue;
+        best_cost = cost;
+        best = &r;
       }
+      if (best) return Found{l, *best, track};
     }
     return std::nullopt;
   };

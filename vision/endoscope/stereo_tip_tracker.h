@@ -29,6 +29,9 @@ struct StereoTipTrackerOptions {
   // image height, after undistortion; a calibrated endoscope is within a few pixels of rectified).
   double max_angle_diff_deg = 8.0;
   double max_row_diff_fraction = 0.03;
+  // Largest ratio of the two channels' shaft widths (pixels): both see the shaft at nearly one depth,
+  // so 1.5 leaves room for a shaft pointing along the baseline at close range and for Hough jitter.
+  double max_width_ratio = 1.5;
   int max_instruments = 2;  // the paper tracks the two tools of a da Vinci scene
   int max_misses = 5;
   // Sub-pixel borders and tip in both channels before depth: a 5 mm baseline gives ~23 px of disparity
