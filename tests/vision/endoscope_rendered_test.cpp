@@ -115,7 +115,7 @@ TEST_CASE("the stereo tip tracker reports both tips of one physical point", "[vi
   CHECK(e.found >= kFrames - 2);
   REQUIRE(!e.row_diff_px.empty());
   CHECK(*std::max_element(e.row_diff_px.begin(), e.row_diff_px.end()) <= 0.5);
-  CHECK(Median(e.tip_mm) <= 25.0);  // the issue's 1.5 mm is the hidden target below
+  CHECK(Median(e.tip_mm) <= 20.0);  // this build: 17.0 mm; the issue's 1.5 mm is the hidden target below
 }
 
 // Not met by this build (see the report of issue 6): the tip stops where the black shaft ends when the
