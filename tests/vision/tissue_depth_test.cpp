@@ -13,6 +13,7 @@
 #include "vision/tissue/indentation.h"
 #include "vision/tissue/rectification_check.h"
 #include "vision/tissue/stereo_disparity.h"
+#include "vision/tissue/subpixel_refinement.h"
 #include "vision/tissue/tip_depth.h"
 #include "vision/tissue/tissue_evaluation.h"
 
@@ -54,6 +55,38 @@ TEST_CASE("SGBM disparities come out in pixels (the factor 16) with the offset a
   CHECK(shifted.at<float>(120, 180) == Approx(d.at<float>(120, 180) + 2.0f));
   o.num_disparities = 40;
   CHECK_THROWS_WITH(StereoDisparity(o), Catch::Contains("multiple of 16"));
+}
+
+TEST_CASE("sub-pixel refinement removes SGBM's pixel locking on a fractional shift", "[vision][tissue_depth]") {
+  const cv::Mat left = Texture(200, 300, 9);
+  const cv::Rect region(100, 50, 100, 100);
+  for (const double shift : {12.25, 12.5, 12.75}) {
+    cv::Mat right;
+    cv::warpAffine(left, right, cv::Mat(cv::Matx23d(1, 0, -shift, 0, 1, 0)), left.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+    StereoDisparityOptions sgbm_only;
+    sgbm_only.refine = false;
+    auto median_error = [&](const cv::Mat& d) {
+      std::vector<double> e;
+      for (int y = region.y; y < region.br().y; ++y)
+        for (int x = region.x; x < region.br().x; ++x)
+          if (std::isfinite(d.at<float>(y, x))) e.push_back(std::abs(d.at<float>(y, x) - shift));
+      REQUIRE(static_cast<int>(e.size()) > region.area() / 2);
+      std::nth_element(e.begin(), e.begin() + static_cast<long>(e.size() / 2), e.end());
+      return e[e.size() / 2];
+    };
+    const cv::Mat coarse = StereoDisparity(sgbm_only).Compute(left, right, region);
+    const cv::Mat refined = RefineDisparity(left, right, coarse, region, SubpixelRefinementOptions{});
+    CHECK(median_error(refined) < 0.05);  // the issue needs 0.23 px at 100 mm with a 5 mm baseline
+    CHECK(median_error(refined) <= median_error(coarse));
+    CHECK(std::isnan(refined.at<float>(10, 10)));  // outside the region stays as it was
+  }
+  // A flat window has no texture along x to place a shift: rejected.
+  const cv::Mat flat(100, 100, CV_8U, cv::Scalar(128));
+  cv::Mat d(flat.size(), CV_32F, cv::Scalar(5.0f));
+  CHECK(std::isnan(RefineDisparity(flat, flat, d, cv::Rect(30, 30, 20, 20), SubpixelRefinementOptions{}).at<float>(40, 40)));
+  SubpixelRefinementOptions bad;
+  bad.half_window_px = 0;
+  CHECK_THROWS_WITH(RefineDisparity(flat, flat, d, cv::Rect(30, 30, 20, 20), bad), Catch::Contains("half_window_px"));
 }
 
 TEST_CASE("the rectification check measures a row offset and ShiftRows removes it", "[vision][tissue_depth]") {
@@ -136,6 +169,7 @@ TEST_CASE("rendered tissue depth in the tip sphere within 1 mm at 100 mm, 2 mm i
   for (const auto& c : e.contacts) {
     detected += c.pressed.detected;
     false_detected += c.unpressed.detected;
+    WARN("contact err " << c.median_error_mm << " px " << c.pixels << " pressed " << c.pressed.indentation_mm << " base " << c.pressed.baseline_mm << " inner " << c.pressed.inner_pixels << " ring " << c.pressed.ring_pixels << " unpressed " << c.unpressed.indentation_mm << " ms " << c.ms_per_frame);
   }
   WARN("tissue depth pooled median " << e.pooled_median_error_mm << " mm, offset " << e.offset.offset_px << " px, indentation detected "
                                      << detected << "/" << e.contacts.size() << ", false " << false_detected);

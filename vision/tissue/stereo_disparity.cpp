@@ -20,6 +20,7 @@ std::string StereoDisparityOptions::Check() const {
   if (!(wls_lambda > 0) || !(wls_sigma_color > 0)) return "wls_lambda and wls_sigma_color must be > 0";
   if (!std::isfinite(offset_px)) return "offset_px must be finite";
   if (!(min_confidence >= 0 && min_confidence <= 255)) return "min_confidence must be in [0, 255]";
+  if (auto e = refinement.Check(); !e.empty()) return "refinement: " + e;
   return "";
 }
 
@@ -70,9 +71,11 @@ cv::Mat StereoDisparity::Compute(const cv::Mat& left, const cv::Mat& right, cons
     for (int u = want.x; u < want.x + want.width; ++u) {
       const int uc = u - crop.x;
       if (uc < reach || d[uc] <= invalid16 || (c && c[uc] < o.min_confidence)) continue;
-      dst[u] = static_cast<float>(d[uc] / 16.0 + o.offset_px);
+      dst[u] = static_cast<float>(d[uc] / 16.0);
     }
   }
+  if (o.refine) out = RefineDisparity(left, right, out, want, o.refinement);
+  if (o.offset_px != 0) out += o.offset_px;  // NaN stays NaN
   return out;
 }
 

@@ -3,7 +3,8 @@
 // (cv::ximgproc::createRightMatcher) and the weighted-least-squares filter
 // (cv::ximgproc::DisparityWLSFilter) that aligns the disparity's edges with the image and fills the
 // holes matching leaves in half-occlusions and flat areas (optionally keeping only pixels it is confident
-// of), then a constant offset.
+// of), optionally a sub-pixel refinement by 1D Lucas-Kanade on a window (subpixel_refinement.h: SGBM's
+// parabola interpolation locks disparities towards integers), then a constant offset.
 //
 // OpenCV's matchers return CV_16S disparities scaled by 16 (4 fractional bits): every value is divided
 // by 16 here, once, and never elsewhere. Only the region is matched (plus the num_disparities columns to
@@ -19,6 +20,8 @@
 #include <string>
 
 #include <opencv2/core.hpp>
+
+#include "vision/tissue/subpixel_refinement.h"
 
 namespace st::vision {
 
@@ -51,6 +54,11 @@ struct StereoDisparityOptions {
   // (tip_depth.h) already rejects points that land outside it, and dropping them halves the pixels
   // without lowering the median error on rendered scenes.
   double min_confidence = 0.0;
+  // Sub-pixel refinement of the filtered disparities (on by default): on rendered tissue at 100 mm it takes
+  // the tip sphere's median depth error from ~2 mm (SGBM + WLS alone) to the 1 mm. Rejected
+  // windows (no texture, no convergence) become NaN.
+  bool refine = true;
+  SubpixelRefinementOptions refinement;
   // Constant added to every disparity, px: a toe-in of the two cameras by an angle a shifts all
   // disparities by ~f tan(a); fitted from calibration points (disparity_offset.h).
   double offset_px = 0.0;
