@@ -124,8 +124,10 @@ nlohmann::json Segmentation(int frames, std::uint64_t seed, const fs::path& png)
           {"fps_at_median", 1000.0 / Median(ms)}};
 }
 
-nlohmann::json Tissue(const std::string& name, double toe_in_rad, double row_tilt_rad, int points, std::uint64_t seed, const fs::path& png) {
+// refine = false: SGBM + WLS + offset alone (the published pipeline), the baseline of the refinement.
+nlohmann::json Tissue(const std::string& name, double toe_in_rad, double row_tilt_rad, int points, std::uint64_t seed, bool refine, const fs::path& png) {
   st::vision::TissueEvaluationOptions o;
+  o.disparity.refine = refine;
   o.scene.toe_in_rad = toe_in_rad;
   o.scene.row_tilt_rad = row_tilt_rad;
   o.scene.seed = seed;
@@ -152,7 +154,7 @@ nlohmann::json Tissue(const std::string& name, double toe_in_rad, double row_til
           {"disparity_offset", {{"offset_px", e.offset.offset_px}, {"geometric_px", -fx * std::tan(toe_in_rad)}, {"spread_px", e.offset.spread_px}, {"points", e.offset.points}}},
           {"contact_points", e.contacts.size()},
           {"depth_error_mm", {{"pooled_median", e.pooled_median_error_mm}, {"per_frame_median", Stats(frame_error)}}},
-          {"indentation", {{"press_mm", o.press_mm}, {"threshold_mm", o.indentation.threshold_mm}, {"measured_pairs", measured},
+          {"indentation", {{"press_mm", o.press_mm}, {"threshold_floor_mm", o.indentation.threshold_mm}, {"threshold_noise_k", o.indentation.noise_k}, {"measured_pairs", measured},
                            {"detected", detected}, {"pressed_mm", Stats(pressed_mm)},
                            {"false_detected_without_press", false_detected}, {"unpressed_mm", Stats(unpressed_mm)}}},
           {"ms_per_depth_frame_single_thread", Stats(ms)}};
@@ -176,10 +178,12 @@ int EvalPriorSeg(const std::vector<std::string>& argv) {
   cv::setNumThreads(1);
   nlohmann::json out;
   out["segmentation"] = Segmentation(frames, seed, png);
-  out["tissue_ideal_rig"] = Tissue("ideal", 0.0, 0.0, contacts, seed + 2, png);
+  out["tissue_ideal_rig"] = Tissue("ideal", 0.0, 0.0, contacts, seed + 2, true, png);
+  out["tissue_ideal_rig_sgbm_only"] = Tissue("ideal_sgbm", 0.0, 0.0, contacts, seed + 2, false, fs::path());
   // A toe-in of 0.3 degrees (the right camera turned about +y: measured disparities ~2.4 px too large, so
   // the offset to add is -f tan(0.3 deg)) and a tilt of 0.2 degrees (~1.6 px of rows).
-  out["tissue_misaligned_rig"] = Tissue("misaligned", 0.3 * kPi / 180.0, 0.2 * kPi / 180.0, contacts, seed + 2, png);
+  out["tissue_misaligned_rig"] = Tissue("misaligned", 0.3 * kPi / 180.0, 0.2 * kPi / 180.0, contacts, seed + 2, true, png);
+  out["tissue_misaligned_rig_sgbm_only"] = Tissue("misaligned_sgbm", 0.3 * kPi / 180.0, 0.2 * kPi / 180.0, contacts, seed + 2, false, fs::path());
   std::cout << out.dump(2) << "\n";
   return 0;
 }

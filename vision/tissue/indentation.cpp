@@ -15,6 +15,7 @@ std::string IndentationOptions::Check() const {
   if (!(percentile >= 50 && percentile <= 100)) return "percentile must be in [50, 100]";
   if (median_px < 1 || median_px % 2 == 0 || median_px > 5) return "median_px must be 1, 3 or 5";
   if (!(threshold_mm > 0)) return "threshold_mm must be > 0";
+  if (!(noise_k >= 0)) return "noise_k must be >= 0";
   if (min_pixels < 1) return "min_pixels must be >= 1";
   return "";
 }
@@ -44,11 +45,16 @@ Indentation MeasureIndentation(const TipDepthMap& reference, const TipDepthMap& 
   if (out.inner_pixels < o.min_pixels || out.ring_pixels < o.min_pixels) return out;
   std::nth_element(ring.begin(), ring.begin() + static_cast<long>(ring.size() / 2), ring.end());
   out.baseline_mm = ring[ring.size() / 2];
+  std::vector<float> deviation(ring.size());
+  for (size_t i = 0; i < ring.size(); ++i) deviation[i] = std::abs(ring[i] - static_cast<float>(out.baseline_mm));
+  std::nth_element(deviation.begin(), deviation.begin() + static_cast<long>(deviation.size() / 2), deviation.end());
+  out.noise_mm = 1.4826 * deviation[deviation.size() / 2];
+  out.threshold_mm = std::max(o.threshold_mm, o.noise_k * out.noise_mm);
   const size_t k = std::min(inner.size() - 1, static_cast<size_t>(o.percentile / 100.0 * (inner.size() - 1) + 0.5));
   std::nth_element(inner.begin(), inner.begin() + static_cast<long>(k), inner.end());
   out.measured = true;
   out.indentation_mm = inner[k] - out.baseline_mm;
-  out.detected = out.indentation_mm >= o.threshold_mm;
+  out.detected = out.indentation_mm >= out.threshold_mm;
   return out;
 }
 

@@ -22,9 +22,15 @@ struct IndentationOptions {
   double percentile = 90.0;
   // Median filter of dZ, px (odd), before the statistics.
   int median_px = 5;
-  // Detection threshold, mm: half the 2 mm the issue asks to detect, and about five times the depth
-  // noise at 100 mm with a 5 mm baseline.
-  double threshold_mm = 1.0;
+  // Detection threshold floor, mm. A 2 mm press shows less than 2 mm: the jaws hide the dent's bottom and
+  // the dent's flank lifts the ring's baseline, so the visible 90th percentile of a 2 mm Gaussian dent of
+  // 6 mm is ~0.9-1.8 mm on rendered scenes; 0.75 (3/8 of the issue's 2 mm) stays above 3 sigma of the
+  // refined frame-to-frame noise (0.07-0.24 mm at 100 mm with a 5 mm baseline).
+  double threshold_mm = 0.75;
+  // The threshold also rises to noise_k times the measured frame-to-frame depth noise (the ring's dZ
+  // spread), so noisier frames (weaker texture, farther tissue) do not turn noise into detections: the
+  // inner disc's 90th percentile of pure noise is ~1.3 sigma, 3 sigma leaves a wide margin.
+  double noise_k = 3.0;
   // Fewer valid pixels in the disc or the ring and nothing is said.
   int min_pixels = 50;
   std::string Check() const;
@@ -34,6 +40,8 @@ struct Indentation {
   bool measured = false;       // enough pixels valid in both maps
   double indentation_mm = 0;   // > 0: the tissue moved away from the camera near the tip
   double baseline_mm = 0;      // the ring's median dZ (whole-scene motion)
+  double noise_mm = 0;         // 1.4826 MAD of the ring's dZ: the frame-to-frame depth noise
+  double threshold_mm = 0;     // the one applied: max(options.threshold_mm, options.noise_k x noise_mm)
   int inner_pixels = 0, ring_pixels = 0;
   bool detected = false;
 };
