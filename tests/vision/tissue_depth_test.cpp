@@ -136,7 +136,10 @@ TEST_CASE("a 2 mm dent between two depth maps is detected, sensor-level noise is
   const Indentation yes = MeasureIndentation(before, pressed, IndentationOptions{});
   REQUIRE(yes.measured);
   CHECK(yes.detected);
-  CHECK(yes.indentation_mm == Approx(2.0).margin(0.5));
+  // What the statistic should read: the inner disc (r <= 7.5 mm) is uniform in r^2, so its 75th percentile
+  // of the dent is 2 exp(-(56.25 / 4) / 72) = 1.65 mm; the ring's median (r^2 ~ 176 mm^2) lifts the baseline
+  // by 2 exp(-176 / 72) = 0.17 mm: 1.47 mm.
+  CHECK(yes.indentation_mm == Approx(1.47).margin(0.2));
   const Indentation no = MeasureIndentation(before, again, IndentationOptions{});
   REQUIRE(no.measured);
   CHECK_FALSE(no.detected);

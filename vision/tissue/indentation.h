@@ -2,7 +2,7 @@
 // frame (a reference before contact and the current one): the depth increase dZ = Z_now - Z_ref on
 // pixels valid in both, after a median filter that removes isolated matching errors. A whole-scene
 // motion (breathing, the laparoscope moving along its axis) shifts every pixel alike, so the median of dZ
-// in the sphere's outer ring is taken as the baseline; the indentation is a high percentile of dZ in the
+// in the sphere's outer ring is taken as the baseline; the indentation is an upper percentile of dZ in the
 // inner disc minus that baseline. Detected when it exceeds a threshold well above the depth noise.
 //
 // Thread-safety: free functions on values; safe from several threads.
@@ -17,19 +17,20 @@ struct IndentationOptions {
   // Inner disc and outer ring as fractions of the sphere's image radius (the ring: [ring_from, 1]).
   double inner_fraction = 0.5;
   double ring_from = 0.75;
-  // Percentile of the inner disc's dZ taken as the indentation: the dent's deepest visible part, robust
-  // to the few pixels whose matching failed. 90.
-  double percentile = 90.0;
+  // Percentile of the inner disc's dZ taken as the indentation: the dent's deeper visible part, robust
+  // to the pixels whose matching failed. 75: the 90th let a heavy tail of frame-to-frame noise through
+  // (a false detection in 8 rendered contacts once windows of weaker texture were admitted).
+  double percentile = 75.0;
   // Median filter of dZ, px (odd), before the statistics.
   int median_px = 5;
   // Detection threshold floor, mm. A 2 mm press shows less than 2 mm: the jaws hide the dent's bottom and
-  // the dent's flank lifts the ring's baseline, so the visible 90th percentile of a 2 mm Gaussian dent of
-  // 6 mm is ~0.9-1.8 mm on rendered scenes; 0.75 (3/8 of the 2 mm) stays above 3 sigma of the
+  // the dent's flank lifts the ring's baseline, so what shows of a 2 mm Gaussian dent of 6 mm is
+  // ~0.9-1.8 mm (90th percentile) on rendered scenes; 0.75 (3/8 of the 2 mm) stays above 3 sigma of the
   // refined frame-to-frame noise (0.07-0.24 mm at 100 mm with a 5 mm baseline).
   double threshold_mm = 0.75;
   // The threshold also rises to noise_k times the measured frame-to-frame depth noise (the ring's dZ
   // spread), so noisier frames (weaker texture, farther tissue) do not turn noise into detections: the
-  // inner disc's 90th percentile of pure noise is ~1.3 sigma, 3 sigma leaves a wide margin.
+  // inner disc's 75th percentile of pure noise is ~0.7 sigma, 3 sigma leaves a wide margin.
   double noise_k = 3.0;
   // Fewer valid pixels in the disc or the ring and nothing is said.
   int min_pixels = 50;

@@ -11,7 +11,7 @@
 // The pair is rectified, so the shift is along the row only and R, dR/dx are interpolated in x alone
 // (cubic, since linear interpolation itself pulls sub-pixel estimates back towards the samples). Windows
 // without texture along x (sum J^2 small) or whose estimate moves more than max_step_px from the
-// matcher's, or does not converge, are rejected (NaN): there the matcher's guess cannot be confirmed.
+// matcher's, or does not converge, are rejected (NaN), optionally after a retry with a larger window: there the matcher's guess cannot be confirmed.
 //
 // Thread-safety: free function on values; safe from several threads.
 #pragma once
@@ -34,6 +34,10 @@ struct SubpixelRefinementOptions {
   // Minimum RMS gradient along x over the window, grey levels per px (8-bit scale): below it the window
   // has too little texture to place a shift (the sensor noise of ~2 levels dominates).
   double min_gradient = 1.5;
+  // A window rejected (weak texture, no convergence) is tried again at this half-size, px; 0: no retry,
+  // the default: on rendered tissue at 100 mm a retry at 8 (17 x 17) adds a fifth more pixels but they are
+  // noisier (tip-sphere median 0.29 -> 0.33 mm, and a false indentation at the 90th percentile).
+  int fallback_half_window_px = 0;
   std::string Check() const;
 };
 
