@@ -23,6 +23,7 @@
 #include <ceres/rotation.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <opencv2/calib3d.hpp>
 #include <map>
 #include <stdexcept>
@@ -49,14 +50,14 @@ std::string PlanarPoseOptions::Check() const {
 
 namespace {
 
-// The reprojection residuals of one group of target points (a cross: 12 points, 24 residuals).
+// The reprojection residuals of one group of target points (a cross: 12 points, 24 residuals), without
+// their dilation terms: differentiated automatically in the six pose unknowns.
 struct TargetGroupResidual {
-  TargetGroupResidual(std::vector<Eigen::Vector3d> p, std::vector<Eigen::Vector2d> obs, std::vector<PlanarCorrespondence> edges,
-                      const PinholeCamera* cam)
-      : p_in_room(std::move(p)), observed_px(std::move(obs)), edges(std::move(edges)), camera(cam) {}
+  TargetGroupResidual(std::vector<Eigen::Vector3d> p, std::vector<Eigen::Vector2d> obs, const PinholeCamera* cam)
+      : p_in_room(std::move(p)), observed_px(std::move(obs)), camera(cam) {}
 
   template <typename T>
-  bool operator()(const T* const angle_axis, const T* const centre_mm, const T* const dilation, T* residual) const {
+  bool operator()(const T* const angle_axis, const T* const centre_mm, T* residual) const {
     T R[9];  // room_from_camera rotation, column-major: R[3 * col + row]
     ceres::AngleAxisToRotationMatrix(angle_axis, R);
     for (std::size_t i = 0; i < p_in_room.size(); ++i) {
@@ -68,28 +69,52 @@ struct TargetGroupResidual {
       if (p_in_camera[2] <= T(1e-6)) return false;  // behind the camera: reject the step
       T px[2];
       camera->project(p_in_camera, px);
-      for (int j = 0; j < 2; ++j) {
-        const T& delta = dilation[edges[i].dilation_class[static_cast<size_t>(j)]];
-        px[0] += delta * edges[i].dilation_px[static_cast<size_t>(j)].x();
-        px[1] += delta * edges[i].dilation_px[static_cast<size_t>(j)].y();
-      }
       residual[2 * i] = px[0] - T(observed_px[i].x());
       residual[2 * i + 1] = px[1] - T(observed_px[i].y());
     }
     return true;
   }
 
-  static ceres::CostFunction* Create(std::vector<Eigen::Vector3d> p, std::vector<Eigen::Vector2d> obs,
-                                     std::vector<PlanarCorrespondence> edges, const PinholeCamera* cam) {
-    const int residuals = 2 * static_cast<int>(p.size());
-    return new ceres::AutoDiffCostFunction<TargetGroupResidual, ceres::DYNAMIC, 3, 3, kDilationClasses>(
-        new TargetGroupResidual(std::move(p), std::move(obs), std::move(edges), cam), residuals);
-  }
-
   std::vector<Eigen::Vector3d> p_in_room;
   std::vector<Eigen::Vector2d> observed_px;
-  std::vector<PlanarCorrespondence> edges;  // for their dilation terms
   const PinholeCamera* camera;
+};
+
+// The same with the dilation terms, which are linear in the dilations: their Jacobian is the points'
+// dilation_px, written directly, so the automatic derivatives stay six wide whatever the dilation count.
+class DilatedTargetGroupCost final : public ceres::CostFunction {
+ public:
+  DilatedTargetGroupCost(std::vector<Eigen::Vector3d> p, std::vector<Eigen::Vector2d> obs, std::vector<PlanarCorrespondence> edges,
+                         const PinholeCamera* cam)
+      : edges_(std::move(edges)),
+        pose_(new TargetGroupResidual(std::move(p), std::move(obs), cam), 2 * static_cast<int>(edges_.size())) {
+    set_num_residuals(2 * static_cast<int>(edges_.size()));
+    mutable_parameter_block_sizes()->assign({3, 3, kDilationClasses});
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    double* pose_jacobians[2] = {jacobians ? jacobians[0] : nullptr, jacobians ? jacobians[1] : nullptr};
+    if (!pose_.Evaluate(parameters, residuals, jacobians ? pose_jacobians : nullptr)) return false;
+    const double* dilation = parameters[2];
+    double* dj = jacobians ? jacobians[2] : nullptr;  // row-major, num_residuals x kDilationClasses
+    if (dj) std::fill(dj, dj + 2 * edges_.size() * kDilationClasses, 0.0);
+    for (std::size_t i = 0; i < edges_.size(); ++i)
+      for (std::size_t j = 0; j < 2; ++j) {
+        const int k = edges_[i].dilation_class[j];
+        const Eigen::Vector2d& b = edges_[i].dilation_px[j];
+        residuals[2 * i] += dilation[k] * b.x();
+        residuals[2 * i + 1] += dilation[k] * b.y();
+        if (dj) {
+          dj[(2 * i) * kDilationClasses + k] += b.x();
+          dj[(2 * i + 1) * kDilationClasses + k] += b.y();
+        }
+      }
+    return true;
+  }
+
+ private:
+  std::vector<PlanarCorrespondence> edges_;
+  ceres::AutoDiffCostFunction<TargetGroupResidual, ceres::DYNAMIC, 3, 3> pose_;
 };
 
 struct MotionPriorResidual {
@@ -223,7 +248,7 @@ void Refine(Candidate& c, const std::vector<PlanarCorrespondence>& points, const
     // The Huber threshold on a group's squared norm grows with its size, so that a group of inliers at
     // huber_px each sits at the threshold whatever its size.
     const double a = options.huber_px * std::sqrt(static_cast<double>(members.size()));
-    data_blocks.push_back(problem.AddResidualBlock(TargetGroupResidual::Create(std::move(p), std::move(obs), std::move(edges), &camera),
+    data_blocks.push_back(problem.AddResidualBlock(new DilatedTargetGroupCost(std::move(p), std::move(obs), std::move(edges), &camera),
                                                    new ceres::HuberLoss(a), c.angle_axis, c.centre_mm, c.dilation_px));
   }
   if (dilated) {
