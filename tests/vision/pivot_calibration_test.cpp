@@ -1,8 +1,8 @@
 // Pivot calibration from 20 s of a trocar pivoting about its incision, with the poses tracked from rendered
 // standard-condition frames: the incision in the room and in the camera frame (where the rig puts the pivot).
-// NOT MET YET, hence [!mayfail]: the covariance-weighted fit (vision/geometry/pivot_fit.h) lands 1.3 mm (unweighted 1.6)
-// from the incision although its RMS is ~0.3 mm, so the trocar poses' errors are correlated with the pose
-// over 20 s (a bias, not noise); the issue asks for 1 mm. The check stays at the requirement.
+// NOT MET YET, hence [!mayfail]: the covariance-weighted fit (vision/geometry/pivot_fit.h) lands 1.002 mm from the
+// incision on this recording (0.65, 0.98 and 0.74 mm with motion seeds 10-12); the trocar poses' errors are
+// correlated with the pose over 20 s (a bias, not noise). The check stays at the requirement.
 #include <catch2/catch.hpp>
 
 #include <cstdio>

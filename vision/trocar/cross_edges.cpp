@@ -27,6 +27,11 @@ struct Line {
   Eigen::Vector2d point, direction;  // direction unit
 };
 
+// Where along an edge station s of o.stations sits, as a fraction of the edge from its first corner.
+double StationFraction(int s, const CrossEdgeOptions& o) {
+  return o.corner_clearance + (1 - 2 * o.corner_clearance) * (o.stations == 1 ? 0.5 : s / (o.stations - 1.0));
+}
+
 }  // namespace
 
 std::optional<std::array<Eigen::Vector2d, 12>> RefineCrossCorners(const cv::Mat& grey,
@@ -61,8 +66,7 @@ std::optional<std::array<Eigen::Vector2d, 12>> RefineCrossCorners(const cv::Mat&
     const Eigen::Vector2d outward = outward_sign * Eigen::Vector2d(d.y(), -d.x());
     points.clear();
     for (int s = 0; s < o.stations; ++s) {
-      const double f = o.corner_clearance + (1 - 2 * o.corner_clearance) * (o.stations == 1 ? 0.5 : s / (o.stations - 1.0));
-      const Eigen::Vector2d c = a + f * length * d;
+      const Eigen::Vector2d c = a + StationFraction(s, o) * length * d;
       // Profile from outside (paper) to inside (outline), one sample beyond each end for the derivative.
       for (int k = -half - 1; k <= half + 1; ++k) {
         const Eigen::Vector2d p = c - (k * kStep) * outward;
@@ -142,6 +146,22 @@ std::array<std::array<Eigen::Vector2d, 2>, 12> CornerDilation(const std::array<E
     const bool ok = std::abs(n.determinant()) > 0.2;
     const Eigen::Matrix2d inverse = ok ? Eigen::Matrix2d(n.inverse()) : Eigen::Matrix2d::Zero();
     out[static_cast<size_t>(k)] = {inverse.col(0), inverse.col(1)};
+  }
+  return out;
+}
+
+std::array<Eigen::Vector2d, 12> EdgeBowBias(const std::array<Eigen::Vector2d, 12>& corners, const std::array<double, 12>& sagitta_px,
+                                            const CrossEdgeOptions& o) {
+  double mean_bow = 0;
+  for (int s = 0; s < o.stations; ++s) {
+    const double f = StationFraction(s, o);
+    mean_bow += 4 * f * (1 - f) / o.stations;
+  }
+  const auto dilation = CornerDilation(corners);
+  std::array<Eigen::Vector2d, 12> out;
+  for (int k = 0; k < 12; ++k) {
+    const auto& b = dilation[static_cast<size_t>(k)];
+    out[static_cast<size_t>(k)] = mean_bow * (sagitta_px[static_cast<size_t>((k + 11) % 12)] * b[0] + sagitta_px[static_cast<size_t>(k)] * b[1]);
   }
   return out;
 }

@@ -52,4 +52,13 @@ std::optional<std::array<Eigen::Vector2d, 12>> RefineCrossCorners(const cv::Mat&
 // one. Zero for a corner whose edges are nearly parallel. Corners in order, either orientation.
 std::array<std::array<Eigen::Vector2d, 2>, 12> CornerDilation(const std::array<Eigen::Vector2d, 12>& corners);
 
+// The lens bows each edge, and a straight line fitted to the stations sits off the chord between the
+// corners: for a bow of sagitta s (px, towards the outward normal) the stations at fractions f lie at
+// s 4 f (1 - f) off the chord, so the fitted line is 4 s mean(f (1 - f)) out, parallel to it (0.85 s for
+// the default stations), and the corners RefineCrossCorners reports are those of a silhouette dilated
+// edge by edge by that much. corners: the corners as the camera model projects them; sagitta_px[e]: edge
+// e's bow (from corner e to corner e + 1). Returns what to subtract from each reported corner.
+std::array<Eigen::Vector2d, 12> EdgeBowBias(const std::array<Eigen::Vector2d, 12>& corners, const std::array<double, 12>& sagitta_px,
+                                            const CrossEdgeOptions& options = {});
+
 }  // namespace st::vision

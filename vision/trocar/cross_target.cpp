@@ -283,7 +283,21 @@ std::vector<DetectedCross> CrossTarget::TrackCrosses(const cv::Mat& image, const
     if (!refined) continue;
     DetectedCross d;
     d.cross_id = c.id;
-    for (int k = 0; k < 12; ++k) d.corners_px[k] = (*refined)[k] + offset;
+    // The predicted pose gives each edge's bow under the lens: its room midpoint's image off the chord.
+    std::array<double, 12> sagitta{};
+    double area2 = 0;
+    for (int e = 0; e < 12; ++e) area2 += c.corners[e].x() * c.corners[(e + 1) % 12].y() - c.corners[(e + 1) % 12].x() * c.corners[e].y();
+    const auto& silhouette = silhouettes_[c.id];
+    for (int e = 0; e < 12; ++e) {
+      const Eigen::Vector2d& a = c.corners[e];
+      const Eigen::Vector2d& b = c.corners[(e + 1) % 12];
+      const Eigen::Vector2d along = (b - a).normalized();
+      const Eigen::Vector2d outward = (area2 > 0 ? 1.0 : -1.0) * Eigen::Vector2d(along.y(), -along.x());
+      const Eigen::Vector2d mid = camera.project(camera_from_room * (0.5 * (silhouette[static_cast<size_t>(e)] + silhouette[static_cast<size_t>((e + 1) % 12)])));
+      sagitta[static_cast<size_t>(e)] = (mid - 0.5 * (a + b)).dot(outward);
+    }
+    const auto bow = EdgeBowBias(c.corners, sagitta, options_.edges);
+    for (int k = 0; k < 12; ++k) d.corners_px[k] = (*refined)[k] + offset - bow[static_cast<size_t>(k)];
     found.push_back(d);
   }
   return found;
