@@ -8,7 +8,8 @@
 // outer boundary is a single step: the ~1.5 px outline does not make a thin line whose two blurred edges
 // would push each other apart, as it does in a grey or max-channel image.
 // Edges are 12-20 px long, over which lens distortion bends a line by well under 0.03 px: the fit is done
-// in distorted pixels.
+// in distorted pixels, and a caller that knows the bows removes what they leave at the corners
+// (EdgeBowBias below).
 // Thread-safety: free function on values.
 #pragma once
 #include <Eigen/Core>

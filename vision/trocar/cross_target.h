@@ -9,7 +9,10 @@
 // map in every rotation; the best code, when clearly better than any other, gives the cross id and which
 // arm is arm 0. Corners are then refined from the outer edges (cross_edges.h).
 // Tracking mode: with a predicted pose, each cross's corners are projected and refined in place; the
-// identity comes from the prediction, so no colour is read and no contour is traced.
+// identity comes from the prediction, so no colour is read and no contour is traced, and the bias of
+// fitting straight lines to lens-bowed edges is taken off (EdgeBowBias, from the predicted bows).
+// Correspondences carry each corner's dilation terms (CornerDilation), one dilation class per arm colour:
+// how far the outline's blur shifts an edge depends on the colour inside it.
 // Codes that the map uses more than once are named only in tracking mode.
 //
 // Thread-safety: a CrossTarget is immutable after construction; Detect is const and may be called from
