@@ -1,7 +1,6 @@
 // smart-trocar bench instrument: the per-frame CPU time of the whole trocar-camera pipeline (ceiling pose
 // by the tracker plus the disc marker read by its tracker, as the service runs them) at 640x480 on one thread, against the ceiling pose alone
 // measured in the same run on the same frames. Target (issue 5): at most 1.5 ms median.
-#include <ctime>
 #include <iostream>
 #include <memory>
 #include <random>
@@ -18,17 +17,11 @@
 #include "vision/render/trocar_motion.h"
 #include "vision/render/trocar_renderer.h"
 #include "vision/rig/rig.h"
+#include "vision/timing/thread_cpu_clock.h"
 #include "vision/trocar/cross_target.h"
 #include "vision/trocar/trocar_tracker.h"
 
 namespace {
-
-// Thread CPU time: on a shared machine the wall clock counts other processes' turns.
-double ThreadMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
 
 nlohmann::json Figures(const std::vector<double>& ms) {
   return {{"median_ms", st::analytics::Median(ms)}, {"p95_ms", st::analytics::Percentile(ms, 95.0)}};
@@ -82,14 +75,14 @@ int BenchInstrument(const std::vector<std::string>& argv) {
   std::vector<double> trocar_ms, disc_ms, total_ms;
   int read = 0, posed = 0;
   for (size_t i = 0; i < images.size(); ++i) {
-    double a = ThreadMs();
+    double a = st::vision::ThreadCpuMs();
     posed += pose_only.Track(images[i], t_us[i]).pose.valid();
-    trocar_ms.push_back(ThreadMs() - a);
-    a = ThreadMs();
+    trocar_ms.push_back(st::vision::ThreadCpuMs() - a);
+    a = st::vision::ThreadCpuMs();
     const auto tracked = pose_and_disc.Track(images[i], t_us[i]);
-    const double mid = ThreadMs();
+    const double mid = st::vision::ThreadCpuMs();
     const auto obs = disc.Read(images[i]);
-    const double b = ThreadMs();
+    const double b = st::vision::ThreadCpuMs();
     disc_ms.push_back(b - mid);
     total_ms.push_back(b - a);
     read += obs.present && tracked.pose.valid();

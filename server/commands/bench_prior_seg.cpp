@@ -5,7 +5,6 @@
 // stereo depth map of the tip sphere against cv::StereoSGBM on the whole frame.
 #include <nlohmann/json.hpp>
 
-#include <ctime>
 #include <iostream>
 
 #include <opencv2/calib3d.hpp>
@@ -16,17 +15,11 @@
 #include "server/cli/registry.h"
 #include "vision/segmentation/prior_segmenter.h"
 #include "vision/segmentation/segmentation_scenes.h"
+#include "vision/timing/thread_cpu_clock.h"
 #include "vision/tissue/tip_depth.h"
 #include "vision/tissue/tissue_scenes.h"
 
 namespace {
-
-// Thread CPU time: on a shared machine the wall clock counts other processes' turns.
-double ThreadMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
 
 nlohmann::json Figures(const std::vector<double>& ms) {
   const double median = st::analytics::Median(ms);
@@ -51,25 +44,25 @@ int BenchPriorSeg(const std::vector<std::string>& argv) {
 
   std::vector<double> full, likelihood, alignment, phase_correlate;
   for (const auto& s : scene) {
-    double t0 = ThreadMs();
+    double t0 = st::vision::ThreadCpuMs();
     const auto r = segmenter.Segment(s.frame.image, s.displaced);
-    full.push_back(ThreadMs() - t0);
-    t0 = ThreadMs();
+    full.push_back(st::vision::ThreadCpuMs() - t0);
+    t0 = st::vision::ThreadCpuMs();
     const auto tissue = st::vision::EstimateTissueColour(s.frame.image, r.prior, options.colour);
     const cv::Mat q = st::vision::ToolLikelihood(s.frame.image, tissue, options.colour);
-    likelihood.push_back(ThreadMs() - t0);
-    t0 = ThreadMs();
+    likelihood.push_back(st::vision::ThreadCpuMs() - t0);
+    t0 = st::vision::ThreadCpuMs();
     (void)st::vision::AlignPrior(r.prior, q, options.alignment, scenes.camera().project(s.displaced.tip_in_camera));
-    alignment.push_back(ThreadMs() - t0);
+    alignment.push_back(st::vision::ThreadCpuMs() - t0);
     // The baseline at the same work scale the alignment uses.
     cv::Mat u, qs, hann;
     r.prior.convertTo(u, CV_32F, 1.0 / 255.0);
-    t0 = ThreadMs();
+    t0 = st::vision::ThreadCpuMs();
     cv::resize(u, u, cv::Size(), options.alignment.work_scale, options.alignment.work_scale, cv::INTER_AREA);
     cv::resize(q, qs, cv::Size(), options.alignment.work_scale, options.alignment.work_scale, cv::INTER_AREA);
     cv::createHanningWindow(hann, u.size(), CV_32F);
     (void)cv::phaseCorrelate(u, qs, hann);
-    phase_correlate.push_back(ThreadMs() - t0);
+    phase_correlate.push_back(st::vision::ThreadCpuMs() - t0);
   }
 
   st::vision::TissueSceneOptions to;
@@ -80,18 +73,18 @@ int BenchPriorSeg(const std::vector<std::string>& argv) {
   for (int i = 0; i < depth_frames; ++i) {
     const auto f = tissue_scenes.Contact(i, 0.0);
     const cv::Mat mask = f.pair.left.mask > 0;
-    double t0 = ThreadMs();
+    double t0 = st::vision::ThreadCpuMs();
     (void)st::vision::TipSphereDepth(f.pair.left.image, f.pair.right.image, mask, cv::Mat(), tissue_scenes.camera(), to.baseline_mm,
                                      f.instrument.tip_in_camera, disparity, st::vision::TipSphereOptions{});
-    sphere.push_back(ThreadMs() - t0);
+    sphere.push_back(st::vision::ThreadCpuMs() - t0);
     const auto& d = disparity.options();
     const int area = d.block_size * d.block_size;
     auto sgbm = cv::StereoSGBM::create(d.min_disparity, d.num_disparities, d.block_size, d.p1_factor * 3 * area, d.p2_factor * 3 * area,
                                        d.disp12_max_diff, 63, d.uniqueness_ratio, d.speckle_window, d.speckle_range, cv::StereoSGBM::MODE_HH);
     cv::Mat out;
-    t0 = ThreadMs();
+    t0 = st::vision::ThreadCpuMs();
     sgbm->compute(f.pair.left.image, f.pair.right.image, out);
-    sgbm_full.push_back(ThreadMs() - t0);
+    sgbm_full.push_back(st::vision::ThreadCpuMs() - t0);
   }
 
   const double m_full = st::analytics::Median(full);

@@ -1,7 +1,6 @@
 // smart-trocar bench render: trocar-camera frames per second at 640x480 on one core, for the ceiling
 // geometry alone and for full frames under the standard conditions, against OpenCV's warpPerspective of
 // the same poster (no distortion, no area filtering) measured in the same run.
-#include <ctime>
 #include <iostream>
 #include <memory>
 #include <random>
@@ -17,6 +16,7 @@
 #include "vision/poster/poster_design.h"
 #include "vision/render/trocar_renderer.h"
 #include "vision/rig/rig.h"
+#include "vision/timing/thread_cpu_clock.h"
 
 namespace {
 
@@ -24,11 +24,7 @@ namespace {
 // thread is what one core spends on a frame.
 struct Clock {
   using time_point = double;
-  static double now() {
-    timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-  }
+  static double now() { return st::vision::ThreadCpuMs(); }
 };
 
 double Ms(double a, double b) { return b - a; }

@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <filesystem>
 #include <iostream>
 
@@ -20,6 +19,7 @@
 #include "server/cli/registry.h"
 #include "vision/segmentation/prior_segmenter.h"
 #include "vision/segmentation/segmentation_scenes.h"
+#include "vision/timing/thread_cpu_clock.h"
 #include "vision/tissue/tissue_evaluation.h"
 
 namespace {
@@ -28,12 +28,6 @@ namespace fs = std::filesystem;
 using st::analytics::Median;
 using st::analytics::Percentile;
 constexpr double kPi = 3.14159265358979323846;
-
-double ThreadMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
 
 void Outline(cv::Mat& image, const cv::Mat& mask, const cv::Scalar& colour, int thickness) {
   std::vector<std::vector<cv::Point>> contours;
@@ -92,9 +86,9 @@ nlohmann::json Segmentation(int frames, std::uint64_t seed, const fs::path& png)
   int within_2px = 0;
   for (int i = 0; i < frames; ++i) {
     const auto s = scenes.Make(i);
-    const double t0 = ThreadMs();
+    const double t0 = st::vision::ThreadCpuMs();
     const auto r = segmenter.Segment(s.frame.image, s.displaced);
-    ms.push_back(ThreadMs() - t0);
+    ms.push_back(st::vision::ThreadCpuMs() - t0);
     const cv::Mat truth = s.frame.mask > 0;
     dice.push_back(st::vision::Dice(r.mask, truth));
     dice_prior.push_back(st::vision::Dice(r.prior, truth));

@@ -3,7 +3,6 @@
 #include <opencv2/core.hpp>
 
 #include <algorithm>
-#include <ctime>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -15,16 +14,11 @@
 #include "vision/render/trocar_motion.h"
 #include "vision/render/trocar_renderer.h"
 #include "vision/rig/rig.h"
+#include "vision/timing/thread_cpu_clock.h"
 #include "vision/trocar/markerless_rotation.h"
 
 namespace st::server {
 namespace {
-
-double ThreadMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
-}
 
 double AngleDeg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a.transpose() * b).angle() * 180.0 / M_PI;
@@ -65,9 +59,9 @@ nlohmann::json RunMarkerlessHarness(const MarkerlessHarnessOptions& options) {
       spec.imaging.gain = exposure.gain;
       spec.imaging.colour_temperature_k = exposure.colour_temperature_k;
       const vision::TrocarFrame frame = renderer.Render(spec);
-      const double t0 = ThreadMs();
+      const double t0 = vision::ThreadCpuMs();
       const vision::MarkerlessFrame result = tracker.Track(frame.image);
-      times_ms.push_back(ThreadMs() - t0);
+      times_ms.push_back(vision::ThreadCpuMs() - t0);
       if (i == 0) room_from_reference = frame.room_from_camera.linear();
       const Eigen::Matrix3d truth = room_from_reference.transpose() * frame.room_from_camera.linear();
       max_motion = std::max(max_motion, AngleDeg(Eigen::Matrix3d::Identity(), truth));

@@ -1,6 +1,5 @@
 #include "server/eval/trocar_harness.h"
 
-#include <ctime>
 #include <memory>
 #include <opencv2/core/utility.hpp>
 #include <random>
@@ -10,6 +9,7 @@
 #include "vision/poster/poster_design.h"
 #include "vision/render/standard_conditions.h"
 #include "vision/rig/rig.h"
+#include "vision/timing/thread_cpu_clock.h"
 #include "vision/trocar/aruco_target.h"
 #include "vision/trocar/cross_target.h"
 #include "vision/trocar/trocar_tracker.h"
@@ -17,12 +17,6 @@
 namespace st::server {
 
 namespace {
-
-double ThreadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
 
 struct Accumulator {
   PipelineFigures figures;
@@ -134,14 +128,14 @@ TrocarHarnessResult RunTrocarHarness(const TrocarHarnessOptions& options) {
         }
         vision::ObstructAllBut(frame.image, keep, rng);
       }
-      double t0 = ThreadCpuMs();
+      double t0 = vision::ThreadCpuMs();
       const auto tracked = cross_tracker.Track(frame.image, t_us);
-      cross_acc.Add(tracked, frame.room_from_camera, ThreadCpuMs() - t0);
+      cross_acc.Add(tracked, frame.room_from_camera, vision::ThreadCpuMs() - t0);
       if (aruco_tracker) {
         const vision::TrocarFrame aruco_frame = aruco_renderer->Render(spec);
-        t0 = ThreadCpuMs();
+        t0 = vision::ThreadCpuMs();
         const auto aruco_tracked = aruco_tracker->Track(aruco_frame.image, t_us);
-        aruco_acc.Add(aruco_tracked, aruco_frame.room_from_camera, ThreadCpuMs() - t0);
+        aruco_acc.Add(aruco_tracked, aruco_frame.room_from_camera, vision::ThreadCpuMs() - t0);
       }
     }
   }

@@ -1,15 +1,8 @@
 #include "vision/forceps/forceps_evaluation.h"
 
 #include <cmath>
-#include <ctime>
 
 namespace st::vision {
-
-double ThreadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
-}
 
 ForcepsFrameScore ScoreForcepsFrame(const ForcepsPose& pose, const ForcepsTruth& truth, double tip_tolerance_px, double pcp_alpha) {
   constexpr double kDeg = 180.0 / 3.14159265358979323846;

@@ -14,6 +14,7 @@
 
 #include "vision/forceps/forceps_scenes.h"
 #include "vision/forceps/forceps_tracker.h"
+#include "vision/timing/thread_cpu_clock.h"
 
 namespace st::vision {
 
@@ -45,9 +46,6 @@ ForcepsSequenceFigures RunForcepsSequence(const LaparoscopeRenderer& renderer, c
                                           ForcepsTracker& tracker, Callback&& frame_callback);
 ForcepsSequenceFigures RunForcepsSequence(const LaparoscopeRenderer& renderer, const std::vector<ForcepsSequenceFrame>& sequence,
                                           ForcepsTracker& tracker);
-
-// Thread CPU time, ms: on a shared machine the wall clock counts other processes' turns.
-double ThreadCpuMs();
 
 }  // namespace st::vision
 

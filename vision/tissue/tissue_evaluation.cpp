@@ -2,17 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <stdexcept>
+
+#include "vision/timing/thread_cpu_clock.h"
 
 namespace st::vision {
 namespace {
-
-double ThreadMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
 
 double MedianOf(std::vector<double> v) {
   if (v.empty()) return std::nan("");
@@ -66,7 +61,7 @@ TissueEvaluation EvaluateTissueDepth(const TissueEvaluationOptions& o, const Tis
     const TissueFrame hover = scenes.Contact(i, 0.0), again = scenes.Contact(i, 0.0, 1), pressed = scenes.Contact(i, o.press_mm);
     TissueContactResult result;
     auto depth = [&](const TissueFrame& f, bool timed) {
-      const double t0 = ThreadMs();
+      const double t0 = ThreadCpuMs();
       const cv::Mat right = ShiftRows(f.pair.right.image, dy);
       const cv::Mat instrument = segmenter.Segment(f.pair.left.image, f.instrument).mask;
       // The prior in the right camera: the rig's calibrated translation (the toe-in is the alignment's
@@ -76,7 +71,7 @@ TissueEvaluation EvaluateTissueDepth(const TissueEvaluationOptions& o, const Tis
       const cv::Mat right_instrument = segmenter.Segment(right, in_right).mask;
       auto map = TipSphereDepth(f.pair.left.image, right, instrument, right_instrument, camera, o.scene.baseline_mm, f.instrument.tip_in_camera,
                                 disparity, o.sphere);
-      if (timed) result.ms_per_frame = ThreadMs() - t0;
+      if (timed) result.ms_per_frame = ThreadCpuMs() - t0;
       return map;
     };
     const auto m_hover = depth(hover, true), m_again = depth(again, false), m_pressed = depth(pressed, false);
