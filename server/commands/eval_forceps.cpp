@@ -2,6 +2,8 @@
 // truth (vision/forceps/forceps_scenes.h): jaws opening and closing, motion, roll, the instrument leaving
 // the view and returning. The part forest and priors are trained at start-up on separate random frames of
 // a different tissue (fixed seeds).
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -15,6 +17,18 @@
 #include "vision/forceps/forceps_evaluation.h"
 
 namespace {
+
+double TruthImageOpening(const st::vision::ForcepsTruth& t) {
+  const Eigen::Vector2d a = st::vision::PartAngles({t.left_tip_px, t.right_tip_px, t.joint_px, t.shaft_point_px});
+  return std::abs(a[1] - a[0]);
+}
+
+// Distance from `to` to the nearest tip hypothesis, px (1e9 without any).
+double Nearest(const std::vector<Eigen::Vector2d>& hypotheses, const Eigen::Vector2d& to) {
+  double best = 1e9;
+  for (const auto& h : hypotheses) best = std::min(best, (h - to).norm());
+  return best;
+}
 
 int EvalForceps(const std::vector<std::string>& argv) {
   st::cli::Args args("smart-trocar eval forceps [--sequences N] [--frames N] [--train-frames N] [--seed S] [--draw DIR]",
@@ -52,7 +66,11 @@ int EvalForceps(const std::vector<std::string>& argv) {
         std::cerr << "seq " << s << " frame " << f << (pose.status == st::vision::ForcepsStatus::kOk ? " ok" : " lost") << (pose.full_frame ? " full" : " roi")
                   << " L " << score.left_error_px << " R " << score.right_error_px << " C " << score.joint_error_px << " open "
                   << pose.opening_rad * 57.2958 << "/" << seq[static_cast<size_t>(f)].truth.opening_rad * 57.2958 << " img " << pose.image_opening_rad * 57.2958
-                  << " conf " << pose.confidence << "\n";
+                  << " conf " << pose.confidence << " truthimg " << TruthImageOpening(seq[static_cast<size_t>(f)].truth) * 57.2958
+                  << " jawpx " << (seq[static_cast<size_t>(f)].truth.left_tip_px - seq[static_cast<size_t>(f)].truth.joint_px).norm() << "/"
+                  << (seq[static_cast<size_t>(f)].truth.right_tip_px - seq[static_cast<size_t>(f)].truth.joint_px).norm() << " hypL "
+                  << Nearest(pose.tip_hypotheses, seq[static_cast<size_t>(f)].truth.left_tip_px) << " hypR "
+                  << Nearest(pose.tip_hypotheses, seq[static_cast<size_t>(f)].truth.right_tip_px) << "\n";
       if (!draw || f % draw_every != 0) return;
       cv::Mat out = frame.image.clone();
       st::vision::DrawForcepsPose(out, pose, &seq[static_cast<size_t>(f)].truth);
@@ -84,6 +102,9 @@ int EvalForceps(const std::vector<std::string>& argv) {
       {"fps_single_thread", all.frames / (total_ms * 1e-3)},
       {"training_ms", train_ms},
       {"training_patches", model->training_patches},
+      {"priors", {{"log_ratio_mean", model->priors.log_ratio_mean}, {"log_ratio_sigma", model->priors.log_ratio_sigma},
+                  {"closed_weight", model->priors.closed.weight}, {"closed_mean_rad", {model->priors.closed.mean.x(), model->priors.closed.mean.y()}},
+                  {"open_mean_rad", {model->priors.open.mean.x(), model->priors.open.mean.y()}}}},
       {"sequences", per_sequence}};
   std::cout << out.dump(2) << "\n";
   return 0;

@@ -1,8 +1,8 @@
 // The CRF forceps tracker (vision/forceps) on rendered 640x480 laparoscope sequences with ground truth, with
-// the issue's tolerances (the ones not met yet are in a hidden [!mayfail] test): both tips within 10 px in
-// at least 90 % of frames, strict PCP at alpha 0.5 at least 90 %, jaw opening error median at most 5
-// degrees, re-acquisition within 5 frames after the instrument leaves the view and returns. Speed is
-// measured by `smart-trocar bench forceps`, not here.
+// the issue's tolerances: strict PCP at alpha 0.5 at least 90 %, jaw opening error median at most 5
+// degrees, re-acquisition within 5 frames after the instrument leaves the view and returns. The one not met
+// yet, both tips within 10 px in at least 90 % of frames, is in a hidden [!mayfail] case, with a regression
+// floor in the visible one. Speed is measured by `smart-trocar bench forceps`, not here.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -116,6 +116,17 @@ TEST_CASE("forceps pose on rendered sequences: strict PCP, re-detection after a 
     CHECK(frames >= 0);
     CHECK(frames <= 5);
   }
+  // Regression floors for what is not met in full (the hidden case below holds the issue's 90 %): with this
+  // 50-frame model, trained in this case's own process as CTest runs it, both tips are within 10 px in
+  // 0.81 of the frames (0.86 when another case trained a forest first: OpenCV's forest draws on a global
+  // random generator). The opening error median (2.2 deg) and the tips' re-acquisition (counted over
+  // frames with every part in view) meet the issue.
+  const double tips = static_cast<double>(all.both_tips_within) / all.scored;
+  WARN("forceps: both tips within 10 px " << tips << ", opening error median " << MedianOf(all.opening_error_deg) << " deg");
+  CHECK(tips >= 0.79);
+  CHECK(MedianOf(all.opening_error_deg) <= 5.0);
+  REQUIRE(all.reacquisition_frames.size() == 2);
+  for (int frames : all.reacquisition_frames) CHECK((frames >= 0 && frames <= 5));
   // While the instrument is out of view the tracker says so.
   CHECK(all.withdrawn_reported_lost >= 0.8 * all.withdrawn_frames);
   // A frame of tissue alone gives no forceps.
@@ -128,18 +139,15 @@ TEST_CASE("forceps pose on rendered sequences: strict PCP, re-detection after a 
 
 // NOT MET YET, hence [!mayfail], and hidden ([.]) so that CTest does not train the model a second time for
 // a case that cannot fail; `test_vision "[forceps]"` runs it on the same figures. With this test's 50-frame
-// model 86 % of frames have both tips within 10 px and the opening error median is 2.2 degrees (an
-// 80-frame model gave 75 % and 10 degrees: a small model's figures swing); `smart-trocar eval forceps`
-// (120-frame model, four sequences) gives ~86 % and ~4.9 degrees. The misses are views with one jaw
-// pointing at the camera or edge-on.
-TEST_CASE("forceps tips within 10 px in 90 % of frames, opening error median <= 5 deg, tips re-acquired in 5 frames", "[vision][forceps][.][!mayfail]") {
+// model 81-86 % of frames have both tips within 10 px; `smart-trocar eval forceps` (120-frame model, four
+// sequences) gives 0.89 / 0.85 / 0.87 on seeds 1 / 2 / 3. The misses are views with one jaw pointing at the
+// camera or the jaws edge-on, read as closed.
+TEST_CASE("forceps tips within 10 px in 90 % of frames", "[vision][forceps][.][!mayfail]") {
   const ForcepsSequenceFigures& all = SequenceFigures();
   REQUIRE(all.scored > 60);
   const double tips = static_cast<double>(all.both_tips_within) / all.scored;
-  WARN("forceps: both tips within 10 px " << tips << ", opening error median " << MedianOf(all.opening_error_deg) << " deg");
+  WARN("forceps: both tips within 10 px " << tips);
   CHECK(tips >= 0.90);
-  CHECK(MedianOf(all.opening_error_deg) <= 5.0);
-  for (int frames : all.reacquisition_frames) CHECK((frames >= 0 && frames <= 5));
 }
 
 TEST_CASE("forceps tracker refuses bad options and bad frames", "[vision][forceps]") {

@@ -18,6 +18,8 @@ void DrawForcepsPose(cv::Mat& bgr, const ForcepsPose& pose, const ForcepsTruth* 
     for (const auto& p : {truth->left_tip_px, truth->right_tip_px, truth->joint_px, truth->shaft_point_px})
       cv::drawMarker(bgr, Px(p), cv::Scalar(255, 255, 255), cv::MARKER_CROSS, 12, 1);
   }
+  // The region's tip hypotheses, to see whether a miss is the forest's (no hypothesis) or the CRF's (a wrong choice).
+  for (const auto& h : pose.tip_hypotheses) cv::circle(bgr, Px(h), 6, cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
   char text[160];
   if (pose.status == ForcepsStatus::kOk) {
     const PartPoints& p = pose.parts;

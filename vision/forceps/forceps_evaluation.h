@@ -5,7 +5,9 @@
 //   jaw opening error            |opening - opening*|, degrees
 //   re-acquisition               frames from the first frame after a withdrawal in which every part is back
 //                                in view to the first frame with both tips within 10 px (and, less strict,
-//                                to the first frame found with the joint within half a jaw of the truth)
+//                                to the first frame found with the joint within half a jaw of the truth),
+//                                counting only frames with every part in view (one that slips partly out
+//                                again is neither scored nor re-acquirable while out)
 // over the frames whose parts are all in view; frames with the instrument withdrawn count as correct when
 // the tracker reports it lost. Speed is thread CPU time per track() call.
 // Thread-safety: plain values and free functions; RunForcepsSequence uses the tracker it is given.

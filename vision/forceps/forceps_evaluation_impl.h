@@ -9,8 +9,10 @@ ForcepsSequenceFigures RunForcepsSequence(const LaparoscopeRenderer& renderer, c
                                           ForcepsTracker& tracker, Callback&& frame_callback) {
   tracker.reset();
   ForcepsSequenceFigures fig;
-  int returned_at = -1;  // first frame back in view after a withdrawal, while not yet re-acquired
-  int joint_returned_at = -1;
+  // Frames in view since the return from a withdrawal, while not yet re-acquired (-1: not waiting). Only
+  // frames with every part in view count: an instrument that returns and slips partly out of the view
+  // again cannot be re-acquired (nor scored) while it is out.
+  int waiting = -1, joint_waiting = -1;
   bool was_away = false;
   for (size_t f = 0; f < sequence.size(); ++f) {
     const auto& frame = sequence[f];
@@ -25,15 +27,23 @@ ForcepsSequenceFigures RunForcepsSequence(const LaparoscopeRenderer& renderer, c
       if (pose.status == ForcepsStatus::kLost) ++fig.withdrawn_reported_lost;
     }
     if (frame.away && !frame.truth.any_in_image) was_away = true;
-    if (was_away && frame.truth.all_in_image && returned_at < 0) returned_at = joint_returned_at = static_cast<int>(f);
-    if (joint_returned_at >= 0 && score.found && score.joint_error_px <= 0.5 * score.jaw_px) {
-      fig.reacquisition_joint_frames.push_back(static_cast<int>(f) - joint_returned_at);
-      joint_returned_at = -1;
+    if (was_away && frame.truth.all_in_image && waiting < 0) waiting = joint_waiting = 0;
+    if (joint_waiting >= 0 && frame.truth.all_in_image) {
+      if (score.found && score.joint_error_px <= 0.5 * score.jaw_px) {
+        fig.reacquisition_joint_frames.push_back(joint_waiting);
+        joint_waiting = -1;
+      } else {
+        ++joint_waiting;
+      }
     }
-    if (returned_at >= 0 && score.both_tips_within) {
-      fig.reacquisition_frames.push_back(static_cast<int>(f) - returned_at);
-      returned_at = -1;
-      was_away = false;
+    if (waiting >= 0 && frame.truth.all_in_image) {
+      if (score.both_tips_within) {
+        fig.reacquisition_frames.push_back(waiting);
+        waiting = -1;
+        was_away = false;
+      } else {
+        ++waiting;
+      }
     }
     if (score.scored && !frame.away) {
       ++fig.scored;
@@ -48,8 +58,8 @@ ForcepsSequenceFigures RunForcepsSequence(const LaparoscopeRenderer& renderer, c
     }
     frame_callback(static_cast<int>(f), rendered, pose, score);
   }
-  if (returned_at >= 0) fig.reacquisition_frames.push_back(-1);
-  if (joint_returned_at >= 0) fig.reacquisition_joint_frames.push_back(-1);
+  if (waiting >= 0) fig.reacquisition_frames.push_back(-1);
+  if (joint_waiting >= 0) fig.reacquisition_joint_frames.push_back(-1);
   return fig;
 }
 

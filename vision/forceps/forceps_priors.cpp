@@ -69,7 +69,11 @@ ForcepsPriors FitForcepsPriors(const std::vector<PartPoints>& samples, const std
   for (size_t k = 0; k < samples.size(); ++k) {
     (opening_rad[k] < options.closed_below_rad ? closed : open).push_back(PartAngles(samples[k]));
     const double cl = (samples[k].left - samples[k].joint).norm(), cr = (samples[k].right - samples[k].joint).norm();
-    if (cl > 1e-6 && cr > 1e-6) ratios.push_back(std::log(cl / cr));
+    // The ratio is learned from open jaws only: closed jaws meet in one tip, so their ratio is 1 whatever
+    // the view, and with a third of the samples closed the Gaussian came out too narrow for open jaws seen
+    // foreshortened (sigma 0.34 -> 0.47), which made the CRF read them as closed. A closed reading (one
+    // hypothesis for both tips) sits at the ratio's peak anyway.
+    if (cl > 1e-6 && cr > 1e-6 && opening_rad[k] >= options.closed_below_rad) ratios.push_back(std::log(cl / cr));
   }
   if (closed.size() < 3 || open.size() < 3 || ratios.size() < 3)
     throw std::invalid_argument("forceps priors: need at least 3 closed and 3 open samples");

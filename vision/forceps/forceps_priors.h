@@ -1,6 +1,7 @@
 // The kinematic priors of the forceps CRF, fitted from ground-truth part positions (the paper estimates
 // them from annotated frames):
-//   relative length  r = ln(|C L| / |C R|) ~ N(mu_r, sigma_r)            Psi_RLen, peak-normalised
+//   relative length  r = ln(|C L| / |C R|) ~ N(mu_r, sigma_r)            Psi_RLen, peak-normalised, fitted on
+//                    the open samples (closed jaws have r = 0 in every view and would narrow it)
 //   rotation         theta = (angle(d, L - C), angle(d, R - C)), d = C - S, signed, rad;
 //                    Psi_Rot = sum_n w_n exp(-1/2 (theta - mu_n)^T Sigma_n^-1 (theta - mu_n)), n in
 //                    {closed, open}: a two-component Gaussian mixture, each component peak-normalised so that

@@ -35,6 +35,7 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
   const cv::Mat gate = image.channels() == 3 ? InstrumentColourGate(image, field, options_.colour_gate) : cv::Mat();
   const PartCandidates candidates = FindPartCandidates(field, *model_->forest, gate, options_.candidates);
   pose.patches = candidates.patches_evaluated;
+  for (const auto& t : candidates.tips) pose.tip_hypotheses.push_back(t.px);
   // Edges for the connectivity: the region plus the reach of a jaw beyond it.
   const int pad = 40;
   const EdgeMap edges(grey, cv::Rect(roi.x - pad, roi.y - pad, roi.width + 2 * pad, roi.height + 2 * pad), options_.connectivity);

@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -56,6 +57,7 @@ struct ForcepsPose {
   bool full_frame = false;            // this frame was (re-)detected on the whole image
   cv::Rect roi;                       // the region of the final detection
   int patches = 0;                    // forest evaluations this frame
+  std::vector<Eigen::Vector2d> tip_hypotheses;  // the region's tip hypotheses (for drawing and diagnosis)
 };
 
 class ForcepsTracker {
