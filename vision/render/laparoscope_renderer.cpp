@@ -127,7 +127,10 @@ LaparoscopeRenderer::LaparoscopeRenderer(const PinholeCamera& camera, const Lapa
   }
   cv::GaussianBlur(img, img, cv::Size(0, 0), 1.0);
   const double half = 0.5 * scene.texture_mm;
-  tissue_ = PlanarTexture(img, Eigen::Vector2d(-half + 0.5 * scene.mm_per_texel, half - 0.5 * scene.mm_per_texel), scene.mm_per_texel);
+  // The box pyramid: tissue has no regular pattern for its phase error to add up over, and the laparoscope
+  // evaluations' figures were measured with it.
+  tissue_ = PlanarTexture(img, Eigen::Vector2d(-half + 0.5 * scene.mm_per_texel, half - 0.5 * scene.mm_per_texel), scene.mm_per_texel,
+                          MipFilter::kBox);
   // Wet sheen: highlights where a bumpy height field's normal faces the coaxial light.
   cv::Mat height = Noise(n, n, rng, 3, 24);
   cv::Mat gx, gy;

@@ -1,5 +1,6 @@
 #include "vision/render/planar_texture.h"
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -8,7 +9,7 @@ namespace st::vision {
 namespace {
 
 // 2 x 2 box average; an odd last row or column averages with itself (edge replication).
-cv::Mat HalfSize(const cv::Mat& src) {
+cv::Mat HalfSizeBox(const cv::Mat& src) {
   const int w = (src.cols + 1) / 2, h = (src.rows + 1) / 2;
   cv::Mat dst(h, w, CV_8UC3);
   for (int j = 0; j < h; ++j) {
@@ -23,14 +24,52 @@ cv::Mat HalfSize(const cv::Mat& src) {
   return dst;
 }
 
+// One level down: each texel is the separable binomial [1 5 10 10 5 1] / 32 of the level above, centred
+// between texels 2i and 2i+1 (so the texel centres keep the convention of the header), edges replicated.
+// A 2 x 2 box would do the same job with less blur, but box-filtered texels read back by bilinear
+// interpolation move a printed edge by up to 0.086 of a texel depending on where the edge falls in the
+// texel grid; a poster's regular pitch turns that into a systematic warp of the printed geometry (seen as
+// a bias of 0.05 degree per unit of tilt in the trocar pose). The binomial cuts it to 0.033 of a texel.
+cv::Mat HalfSizeBinomial(const cv::Mat& src) {
+  static constexpr std::array<float, 6> kWeights{1 / 32.f, 5 / 32.f, 10 / 32.f, 10 / 32.f, 5 / 32.f, 1 / 32.f};
+  const int w = (src.cols + 1) / 2, h = (src.rows + 1) / 2;
+  auto clamp = [](int i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : i); };
+  cv::Mat across(src.rows, w, CV_32FC3);  // horizontal pass
+  for (int y = 0; y < src.rows; ++y) {
+    const auto* s = src.ptr<cv::Vec3b>(y);
+    auto* d = across.ptr<cv::Vec3f>(y);
+    for (int i = 0; i < w; ++i) {
+      cv::Vec3f sum(0, 0, 0);
+      for (int k = 0; k < 6; ++k) {
+        const cv::Vec3b& t = s[clamp(2 * i - 2 + k, src.cols)];
+        sum += kWeights[k] * cv::Vec3f(t[0], t[1], t[2]);
+      }
+      d[i] = sum;
+    }
+  }
+  cv::Mat dst(h, w, CV_8UC3);
+  for (int j = 0; j < h; ++j) {
+    std::array<const cv::Vec3f*, 6> rows;
+    for (int k = 0; k < 6; ++k) rows[k] = across.ptr<cv::Vec3f>(clamp(2 * j - 2 + k, src.rows));
+    auto* d = dst.ptr<cv::Vec3b>(j);
+    for (int i = 0; i < w; ++i) {
+      cv::Vec3f sum(0, 0, 0);
+      for (int k = 0; k < 6; ++k) sum += kWeights[k] * rows[k][i];
+      for (int c = 0; c < 3; ++c) d[i][c] = cv::saturate_cast<uchar>(sum[c]);
+    }
+  }
+  return dst;
+}
+
 }  // namespace
 
-PlanarTexture::PlanarTexture(const cv::Mat& image, const Eigen::Vector2d& top_left_mm, double mm_per_texel)
+PlanarTexture::PlanarTexture(const cv::Mat& image, const Eigen::Vector2d& top_left_mm, double mm_per_texel, MipFilter filter)
     : top_left_mm_(top_left_mm), mm_per_texel_(mm_per_texel), inv_mm_per_texel_(static_cast<float>(1.0 / mm_per_texel)) {
   if (image.empty() || image.type() != CV_8UC3) throw std::invalid_argument("planar texture needs a non-empty 8-bit BGR image");
   if (!(mm_per_texel > 0)) throw std::invalid_argument("planar texture scale must be positive");
   std::vector<cv::Mat> pyramid{image};
-  while (pyramid.back().cols > 2 || pyramid.back().rows > 2) pyramid.push_back(HalfSize(pyramid.back()));
+  while (pyramid.back().cols > 2 || pyramid.back().rows > 2)
+    pyramid.push_back(filter == MipFilter::kBinomial ? HalfSizeBinomial(pyramid.back()) : HalfSizeBox(pyramid.back()));
   if (pyramid.size() > static_cast<size_t>(kMaxLevels)) throw std::invalid_argument("planar texture is too large for its mip tables");
   // One continuous buffer for all levels, plus a texel of padding so that a 4-byte read at the last
   // texel stays inside it.

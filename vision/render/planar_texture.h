@@ -2,8 +2,8 @@
 // that a renderer can sample it at any distance without aliasing.
 //
 // Placement follows the poster-map contract: the centre of level-0 texel (u, v) is at room
-// (top_left_mm.x + u mm_per_texel, top_left_mm.y - v mm_per_texel, 0). Level L averages 2^L x 2^L level-0
-// texels; its texel (i, j) is centred at level-0 coordinate 2^L i + (2^L - 1) / 2.
+// (top_left_mm.x + u mm_per_texel, top_left_mm.y - v mm_per_texel, 0). Level L is level L-1 filtered (MipFilter)
+// and halved; its texel (i, j) is centred at level-0 coordinate 2^L i + (2^L - 1) / 2.
 // Sampling is bilinear within a level and linear between the two levels bracketing the footprint
 // (trilinear), with the texture's edge texels clamped.
 //
@@ -22,11 +22,16 @@
 
 namespace st::vision {
 
+// How each mip level is made from the one above: the six-tap binomial keeps printed edges in place
+// (planar_texture.cpp); the 2 x 2 box is sharper but moves an edge by up to 0.086 of a texel with its
+// phase in the texel grid, which only a texture without a regular pattern can afford.
+enum class MipFilter { kBinomial, kBox };
+
 class PlanarTexture {
  public:
   PlanarTexture() = default;
   // image: 8-bit BGR. Throws std::invalid_argument for an empty image or a non-positive scale.
-  PlanarTexture(const cv::Mat& image, const Eigen::Vector2d& top_left_mm, double mm_per_texel);
+  PlanarTexture(const cv::Mat& image, const Eigen::Vector2d& top_left_mm, double mm_per_texel, MipFilter filter = MipFilter::kBinomial);
   // The poster art at its map's placement; throws when the art's size differs from the map's.
   static PlanarTexture FromPoster(const PosterMap& map, const cv::Mat& art);
 
