@@ -1,4 +1,6 @@
-// smart-trocar calibrate: camera intrinsics from photos of a chessboard or ChArUco board.
+// smart-trocar calibrate: camera intrinsics from photos of a chessboard or ChArUco board, or with --pivot the
+// incision point from a pivoting pose sequence (calibrate_pivot.cpp).
+#include <algorithm>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -6,17 +8,20 @@
 
 #include "server/cli/args.h"
 #include "server/cli/registry.h"
+#include "server/commands/calibrate_pivot.h"
 #include "vision/camera/calibration.h"
 
 namespace {
 
 int Calibrate(const std::vector<std::string>& argv) {
+  if (std::find(argv.begin(), argv.end(), "--pivot") != argv.end()) return st::cli::CalibratePivot(argv);
   st::cli::Args args("smart-trocar calibrate --board SPEC --out camera.yaml IMAGE...",
                      "Calibrates a camera from photos of a board and writes an OpenCV camera file (YAML or JSON by\n"
                      "extension) with avg_reprojection_error and per-view errors. Boards:\n"
                      "  chessboard:COLSxROWS:SQUARE_MM                    (squares across and down; 9x6 has 8x5 inner corners)\n"
                      "  charuco:COLSxROWS:SQUARE_MM:MARKER_MM:DICTIONARY  (e.g. charuco:5x7:40:20:DICT_6X6_250)\n"
-                     "Images where the board cannot be used are listed with the reason; too few usable views is an error.");
+                     "Images where the board cannot be used are listed with the reason; too few usable views is an error.\n"
+                     "smart-trocar calibrate --pivot POSES ... fits the incision point instead (see its --help).");
   args.option("board", "SPEC", "board specification", std::nullopt, true)
       .option("out", "FILE", "camera file to write (.yaml, .yml, .json)", std::nullopt, true)
       .option("min-views", "N", "fewest usable views to accept", "3")
@@ -70,6 +75,6 @@ int Calibrate(const std::vector<std::string>& argv) {
   return 0;
 }
 
-const st::cli::RegisterCommand kCalibrate("", "calibrate", "camera intrinsics from chessboard or ChArUco photos", Calibrate);
+const st::cli::RegisterCommand kCalibrate("", "calibrate", "camera intrinsics from chessboard or ChArUco photos; --pivot: the incision point from a pivoting pose CSV", Calibrate);
 
 }  // namespace

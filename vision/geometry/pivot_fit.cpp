@@ -1,6 +1,7 @@
 #include "vision/geometry/pivot_fit.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -93,6 +94,48 @@ std::optional<PosePivot> PivotCalibration(const std::vector<Eigen::Isometry3d>& 
   for (const auto& pose : world_from_tool) sum += (pose * fit->tip_in_tool - fit->pivot_in_world).squaredNorm();
   fit->rms_residual = std::sqrt(sum / static_cast<double>(n));
   return fit;
+}
+
+std::optional<TrimmedPivot> TrimmedPivotCalibration(const std::vector<Eigen::Isometry3d>& world_from_tool, double outlier_sigmas,
+                                                    int rounds) {
+  if (!(outlier_sigmas > 0)) throw std::invalid_argument("pivot calibration: outlier_sigmas must be positive");
+  TrimmedPivot out;
+  std::vector<bool> used(world_from_tool.size(), true);
+  std::vector<Eigen::Isometry3d> kept = world_from_tool;
+  for (int round = 0;; ++round) {
+    const std::optional<PosePivot> fit = PivotCalibration(kept);
+    if (!fit) return round == 0 ? std::nullopt : std::optional<TrimmedPivot>(out);  // out: the last round that fitted
+    out.fit = *fit;
+    out.used = used;
+    out.used_count = static_cast<int>(kept.size());
+    if (round == rounds) break;
+    std::vector<double> residual(world_from_tool.size()), kept_residual;
+    for (size_t i = 0; i < world_from_tool.size(); ++i) {
+      residual[i] = (world_from_tool[i] * fit->tip_in_tool - fit->pivot_in_world).norm();
+      if (used[i]) kept_residual.push_back(residual[i]);
+    }
+    const auto middle = kept_residual.begin() + static_cast<std::ptrdiff_t>(kept_residual.size() / 2);
+    std::nth_element(kept_residual.begin(), middle, kept_residual.end());
+    const double limit = outlier_sigmas * *middle / 1.538;
+    std::vector<bool> next_used(world_from_tool.size());
+    std::vector<Eigen::Isometry3d> next;
+    for (size_t i = 0; i < world_from_tool.size(); ++i) {
+      next_used[i] = residual[i] <= limit;
+      if (next_used[i]) next.push_back(world_from_tool[i]);
+    }
+    if (next_used == used || next.size() < 3) break;
+    used = std::move(next_used);
+    kept = std::move(next);
+  }
+  return out;
+}
+
+double RotationRangeDeg(const std::vector<Eigen::Isometry3d>& world_from_tool) {
+  double widest = 0;
+  if (world_from_tool.empty()) return widest;
+  for (const auto& pose : world_from_tool)
+    widest = std::max(widest, Eigen::AngleAxisd(world_from_tool.front().linear().transpose() * pose.linear()).angle());
+  return widest * 180.0 / M_PI;
 }
 
 }  // namespace st::vision

@@ -17,6 +17,11 @@
 //   sum_i A_i^T C_i^-1 A_i [q; p] = -sum_i A_i^T C_i^-1 t_i,  A_i = [R_i  -I],
 // iterated (C_i depends on q) from the unweighted answer.
 //
+// Recorded sequences hold the odd wrong pose (a misread cross, a hand over the lens). The trimmed fit
+// drops poses whose residual is beyond outlier_sigmas of the residuals' robust scale and refits: for
+// Gaussian residuals of sigma per axis the residual norm has median 1.538 sigma, so sigma is estimated
+// as median / 1.538 without the outliers' pull.
+//
 // Thread-safety: free functions on values; safe from any thread.
 #pragma once
 #include <Eigen/Core>
@@ -53,5 +58,19 @@ std::optional<PosePivot> PivotCalibration(const std::vector<Eigen::Isometry3d>& 
 // that is not positive definite falls back to identity weight for its pose.
 std::optional<PosePivot> PivotCalibration(const std::vector<Eigen::Isometry3d>& world_from_tool,
                                           const std::vector<Eigen::Matrix<double, 6, 6>>& covariances);
+
+struct TrimmedPivot {
+  PosePivot fit;
+  std::vector<bool> used;  // per input pose: kept by the last round
+  int used_count = 0;
+};
+
+// Unweighted fit, then up to `rounds` rounds dropping poses with |R_i q + t_i - p| > outlier_sigmas
+// sigma and refitting. nullopt as PivotCalibration. Throws std::invalid_argument for outlier_sigmas <= 0.
+std::optional<TrimmedPivot> TrimmedPivotCalibration(const std::vector<Eigen::Isometry3d>& world_from_tool,
+                                                    double outlier_sigmas = 4.0, int rounds = 3);
+
+// The largest angle, degrees, between any pose's rotation and the first's: how far the sequence pivots.
+double RotationRangeDeg(const std::vector<Eigen::Isometry3d>& world_from_tool);
 
 }  // namespace st::vision

@@ -249,14 +249,7 @@ PosterMap LoadPosterMap(const std::filesystem::path& path) {
 
 void SavePosterMap(const PosterMap& map, const std::filesystem::path& path) {
   if (auto e = map.Check(); !e.empty()) throw std::invalid_argument("cannot save an invalid poster map: " + e);
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::invalid_argument("cannot write " + tmp.string());
-    out << PosterMapToJson(map) << "\n";
-    if (!out) throw std::invalid_argument("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, path);
+  WriteTextFileAtomic(path, PosterMapToJson(map) + "\n", "poster map");
 }
 
 }  // namespace st::vision

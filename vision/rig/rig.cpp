@@ -79,9 +79,7 @@ void SaveRig(const Rig& rig, const std::filesystem::path& path) {
   nlohmann::json j = {{"port", rig.port},
                       {"camera", rig.camera_file},
                       {"trocar_from_camera", {{"position_mm", {p.x(), p.y(), p.z()}}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}}}};
-  std::ofstream out(path);
-  if (!out) throw std::invalid_argument("cannot write rig " + path.string());
-  out << j.dump(2) << "\n";
+  WriteTextFileAtomic(path, j.dump(2) + "\n", "rig");
 }
 
 }  // namespace st::vision

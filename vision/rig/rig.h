@@ -33,7 +33,7 @@ Rig LoadRig(const std::filesystem::path& path);
 // The same from rig.json's text (a port's rig as a service stores it): a relative camera path is taken
 // from camera_dir; `what` names the rig in error messages.
 Rig RigFromJson(const std::string& text, const std::filesystem::path& camera_dir, const std::string& what);
-// Writes rig.json (not the camera file).
+// Writes rig.json (not the camera file), atomically.
 void SaveRig(const Rig& rig, const std::filesystem::path& path);
 
 }  // namespace st::vision

@@ -1,6 +1,6 @@
-// Reads a whole text file for the JSON loaders of vision/ (poster map, rig, instrument catalog), with the
-// same error wording everywhere.
-// Thread-safety: a free function.
+// Reads and writes whole text files for the JSON loaders and savers of vision/ (poster map, rig,
+// instrument catalog), with the same error wording everywhere.
+// Thread-safety: free functions.
 #pragma once
 #include <filesystem>
 #include <fstream>
@@ -17,6 +17,21 @@ inline std::string ReadTextFile(const std::filesystem::path& path, const std::st
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// Writes text to path through path.tmp and a rename, so that a failed write leaves the old file whole.
+// Throws std::invalid_argument("cannot write <what> <path>").
+inline void WriteTextFileAtomic(const std::filesystem::path& path, const std::string& text, const std::string& what) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::invalid_argument("cannot write " + what + " " + tmp.string());
+    out << text;
+    if (!out) throw std::invalid_argument("cannot write " + what + " " + tmp.string());
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::invalid_argument("cannot write " + what + " " + path.string() + ": " + ec.message());
 }
 
 }  // namespace st::vision
