@@ -54,6 +54,8 @@ ReplayResult ReplayAnnotation(const ProcedureModel& model, const PhaseAnnotation
     out.abs_error_s.push_back(std::abs(predicted - truth));
     out.baseline_abs_error_s.push_back(std::abs(baseline - truth));
     out.segment.push_back(segs[seg].gap ? segs[seg].phase + " gap" : segs[seg].phase);
+    out.in_segment_s.push_back(pos.elapsed_in_segment_s);
+    out.true_remaining_s.push_back(truth);
     if ((entered || t == 0) && !segs[seg].gap)
       out.phase_starts.push_back({segs[seg].phase, t, predicted - truth, baseline - truth});
     const auto t_us = static_cast<std::int64_t>(std::llround(t * 1e6));

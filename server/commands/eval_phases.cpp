@@ -5,12 +5,15 @@
 // predicted remaining time are pooled over every replayed second; the baseline is the training mean total
 // duration minus elapsed, floored at zero. Each fold's model keeps its pace effect only when an inner
 // leave-one-out over the fold's training procedures finds that it helps (analytics/timeline/pace_selection.h).
+// "ceilings" says how low the error gets with the answers in hand (analytics/timeline/remaining_ceiling.h),
+// as ratios to the same leave-one-out baseline.
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 
 #include "analytics/timeline/pace_selection.h"
 #include "analytics/timeline/phase_evaluation.h"
+#include "analytics/timeline/remaining_ceiling.h"
 #include "server/cli/args.h"
 #include "server/cli/registry.h"
 #include "server/io/phase_table.h"
@@ -79,6 +82,16 @@ int EvalPhases(const std::vector<std::string>& argv) {
   out["segment_errors"] = segments;
   out["anomalies"] = r.alert_counts;
   out["per_procedure"] = per_procedure;
+  const an::RemainingCeilings c = an::MeasureRemainingCeilings(procs, options, {}, selection);
+  auto ratio = [&](double mae) { return r.baseline_mae_s > 0 ? mae / r.baseline_mae_s : 0.0; };
+  out["ceilings"] = {
+      {"in_sample_model_mae_s", c.in_sample_model_mae_s},
+      {"in_sample_model_ratio", ratio(c.in_sample_model_mae_s)},
+      {"segment_time_optimum_mae_s", c.segment_time_optimum_mae_s},
+      {"segment_time_optimum_ratio", ratio(c.segment_time_optimum_mae_s)},
+      {"meaning", "errors with the answers in hand, over the leave-one-out baseline: the model learned from every "
+                  "procedure (the replayed one included), and the best prediction of all that depend only on the "
+                  "segment and the whole seconds spent in it, fitted to the scored seconds themselves"}};
   out["procedure_span"] = args.has("lengths")
                               ? "first phase start to the video end (--lengths)"
                               : "first phase start to the end of the last annotated phase";

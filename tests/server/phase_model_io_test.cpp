@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "analytics/timeline/phase_evaluation.h"
+#include "analytics/timeline/remaining_ceiling.h"
 #include "server/io/phase_table.h"
 #include "server/io/procedure_model_io.h"
 #include "support.h"
@@ -50,16 +51,23 @@ TEST_CASE("leave-one-out remaining time on Cholec80 (both surgeons) is within 0.
   CHECK(r.alert_counts.at("phase_out_of_order") >= 1);  // video10 cleans before it finishes dissecting
 }
 
-TEST_CASE("leave-one-out remaining time on POEM beats the baseline", "[phase][eval]") {
-  // The issue asks for 0.7; this method reaches about 0.8 on POEM (see the closing note), so the test
-  // holds the weaker claim that the phases help at all.
+TEST_CASE("leave-one-out remaining time on POEM stays at its measured 0.76 of the baseline", "[phase][eval]") {
+  // The issue asks for 0.7; the log-normal sum measures 0.762 on POEM, and even learned from every
+  // procedure (the replayed one included) it measures 0.715 (remaining_ceiling.h), so the test holds
+  // the measured figure just above what it is, and that the ceilings order as they must.
   const auto dir = st::testing::shared_data() / "phases" / "poem";
   ST_SKIP_WITHOUT(dir);
-  const auto r = an::EvaluateLeaveOneOut(st::server::LoadPhaseData(dir));
+  const auto procs = st::server::LoadPhaseData(dir);
+  const auto r = an::EvaluateLeaveOneOut(procs);
   INFO("mae " << r.mae_s << " s, baseline " << r.baseline_mae_s << " s");
   CHECK(r.procedures == 14);
   CHECK(r.annotations == 42);
-  CHECK(r.ratio < 1.0);
+  CHECK(r.ratio <= 0.77);
+  const auto c = an::MeasureRemainingCeilings(procs);
+  INFO("in-sample model " << c.in_sample_model_mae_s << " s, segment-time optimum " << c.segment_time_optimum_mae_s);
+  CHECK(c.seconds == r.seconds);
+  CHECK(c.in_sample_model_mae_s < r.mae_s);
+  CHECK(c.segment_time_optimum_mae_s < c.in_sample_model_mae_s);
 }
 
 TEST_CASE("safety rules are read from JSON and bad ones name the field", "[phase][io]") {
