@@ -53,7 +53,7 @@ ReplayResult ReplayAnnotation(const ProcedureModel& model, const PhaseAnnotation
     const double baseline = std::max(model.mean_total_s - t, 0.0);
     out.abs_error_s.push_back(std::abs(predicted - truth));
     out.baseline_abs_error_s.push_back(std::abs(baseline - truth));
-    out.segment.push_back(segs[seg].gap ? segs[seg].phase + " gap" : segs[seg].phase);
+    out.segment.push_back(segs[seg].phase.empty() ? "lead-in" : segs[seg].gap ? segs[seg].phase + " gap" : segs[seg].phase);
     out.in_segment_s.push_back(pos.elapsed_in_segment_s);
     out.true_remaining_s.push_back(truth);
     if ((entered || t == 0) && !segs[seg].gap)

@@ -22,7 +22,7 @@ struct PhaseStartError {
 struct ReplayResult {
   std::vector<double> abs_error_s;           // one per replayed second
   std::vector<double> baseline_abs_error_s;  // idem
-  std::vector<std::string> segment;          // idem: the phase, or "<phase> gap" in the gap after it
+  std::vector<std::string> segment;          // idem: the phase, "<phase> gap" in the gap after it, or "lead-in"
   std::vector<double> in_segment_s;          // idem: seconds since that segment began
   std::vector<double> true_remaining_s;      // idem: the annotation's end minus the replayed time
   int inside_interval = 0;                   // seconds whose true remaining time lay in the interval

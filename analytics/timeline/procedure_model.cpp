@@ -29,6 +29,8 @@ std::string ProcedureModel::Check() const {
   }
   if (!(procedure_effect_sd >= 0) || !std::isfinite(procedure_effect_sd)) return "procedure_effect_sd must be >= 0";
   if (!(total.log_sd > 0)) return "total duration needs a positive log_sd";
+  if (!(lead_in.log_sd > 0) || !std::isfinite(lead_in.log_mean)) return "lead_in needs a finite log_mean and a positive log_sd";
+  if (!(lead_in_presence >= 0 && lead_in_presence <= 1)) return "lead_in_presence must be in [0, 1]";
   if (!(correlation_weight >= 0 && correlation_weight <= 1)) return "correlation_weight must be in [0, 1]";
   if (correlation_weight > 0 && log_correlation.size() != phases.size())
     return "correlation_weight needs a log_correlation of one row per phase";
@@ -90,7 +92,7 @@ ProcedureModel LearnProcedureModel(const std::vector<AnnotatedProcedure>& proced
     int occurrences = 0;
   };
   std::map<std::string, Acc> acc;
-  std::vector<double> totals;
+  std::vector<double> totals, lead_ins;
   std::vector<std::vector<std::pair<std::string, double>>> logs_per_annotation;  // (phase, ln duration)
   std::vector<double> annotation_weight;  // 1 / annotations of its procedure
   for (const auto& proc : procedures)
@@ -117,6 +119,10 @@ ProcedureModel LearnProcedureModel(const std::vector<AnnotatedProcedure>& proced
       std::set<std::string> seen;
       std::vector<std::pair<std::string, double>> logs;
       for (const auto& s : segs) {
+        if (s.phase.empty()) {  // the lead-in before the first phase (Normalise)
+          lead_ins.push_back(s.end_s - s.start_s);
+          continue;
+        }
         auto& a = acc[s.phase];
         if (s.gap) {
           a.gaps.push_back(s.end_s - s.start_s);
@@ -189,6 +195,10 @@ ProcedureModel LearnProcedureModel(const std::vector<AnnotatedProcedure>& proced
   }
   model.log_correlation = LogCorrelation(model, logs_per_annotation, annotation_weight);
   model.total = LogNormal::Fit(totals, options.min_log_sd);
+  if (!lead_ins.empty()) {
+    model.lead_in = LogNormal::Fit(lead_ins, options.min_log_sd);
+    model.lead_in_presence = std::min(1.0, static_cast<double>(lead_ins.size()) / n_ann);
+  }
   double sum = 0;
   for (double t : totals) sum += t;
   model.mean_total_s = sum / n_ann;

@@ -44,6 +44,10 @@ struct ProcedureModel {
   // procedure whose first phases ran long tends to run long later. 0 = phases independent.
   double procedure_effect_sd = 0.0;
   LogNormal total{7.5, 0.5};       // whole procedure, first instrument in to last out, seconds
+  // Time from the procedure start to the first phase, when annotations start the procedure before it
+  // (PhaseAnnotation::start_s): a lead-in law and the fraction of procedures that have one (0 = none).
+  LogNormal lead_in{6.0, 1.0};
+  double lead_in_presence = 0.0;
   double mean_total_s = 1800.0;    // arithmetic mean of the learned totals (the naive baseline's figure)
   // Correlation of the log durations of phases i and j (first occurrences, per procedure), estimated
   // pairwise from the procedures having both; empty when not learned. Used, scaled by

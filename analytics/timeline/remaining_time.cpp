@@ -165,19 +165,22 @@ RemainingMoments ParametricRemainingMoments(const ProcedureModel& model, const T
   if (const auto e = options.Check(); !e.empty()) throw std::invalid_argument(e);
   const int n = static_cast<int>(model.phases.size());
   RemainingMoments out;
-  if (pos.phase < 0 || pos.phase >= n) {
+  // In the lead-in before the first phase: its residual, then every phase still to come.
+  const bool lead_in = pos.phase < 0 && pos.in_gap && model.lead_in_presence > 0;
+  if ((pos.phase < 0 || pos.phase >= n) && !lead_in) {
     AddTerm(1.0, Residual(model.total, pos.elapsed_total_s), &out);
     return out;
   }
   const double tau2 = model.procedure_effect_sd * model.procedure_effect_sd;
   const double floor_sd = options.min_within_log_sd;
   const Pace pace = EstimatePace(model, pos, floor_sd);
-  const PhaseModel& cur = model.phases[pos.phase];
   const bool correlated = model.correlation_weight > 0 && static_cast<int>(model.log_correlation.size()) == n;
   const std::vector<LogNormal> laws = correlated ? ConditionedLaws(model, pos, floor_sd) : std::vector<LogNormal>{};
   auto duration = [&](int j) { return correlated ? laws[j] : Shifted(model.phases[j].duration, pace, tau2, floor_sd); };
   const double h = model.kernel_bandwidth_scale;
-  if (!pos.in_gap) {
+  if (lead_in) {
+    AddTerm(1.0, Residual(model.lead_in, pos.elapsed_in_segment_s), &out);
+  } else if (const PhaseModel& cur = model.phases[pos.phase]; !pos.in_gap) {
     AddTerm(1.0, LawResidual(cur, false, duration(pos.phase), pos.elapsed_in_segment_s, h), &out);
     AddTerm(cur.gap_presence, LawResidual(cur, true, Shifted(cur.gap, pace, tau2, floor_sd), 0.0, h), &out);
   } else {

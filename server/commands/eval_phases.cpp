@@ -35,11 +35,20 @@ int EvalPhases(const std::vector<std::string>& argv) {
               "select")
       .flag("match-skewness", "summarise the log-normal sum by a shifted log-normal of its skewness too")
       .option("empirical-prior", "W", "weight of the parametric residual in the empirical prediction, procedures", "1")
+      .option("origin", "WHERE", "procedure start: first-phase (the first phase start) or video (the video start; the time before the first phase is a lead-in)",
+              "first-phase")
       .option("save-model", "FILE", "also write the model learned from every procedure to FILE");
   args.parse(argv);
   std::map<std::string, double> lengths;
   if (const auto f = args.get_optional("lengths")) lengths = st::server::ReadVideoLengths(*f);
-  const auto procs = st::server::LoadPhaseData(args.get("data"), args.has("lengths") ? &lengths : nullptr);
+  auto procs = st::server::LoadPhaseData(args.get("data"), args.has("lengths") ? &lengths : nullptr);
+  const std::string origin = args.get("origin");
+  if (origin == "video") {
+    for (auto& p : procs)
+      for (auto& a : p.annotations) a.start_s = 0.0;
+  } else if (origin != "first-phase") {
+    throw st::cli::UsageError("--origin must be first-phase or video, not '" + origin + "'");
+  }
   an::ReplayOptions options;
   options.anomalies.overrun_percentile = args.get_double("overrun-percentile");
   options.anomalies.finish_lead_s = args.get_double("finish-lead");
@@ -92,9 +101,8 @@ int EvalPhases(const std::vector<std::string>& argv) {
       {"meaning", "errors with the answers in hand, over the leave-one-out baseline: the model learned from every "
                   "procedure (the replayed one included), and the best prediction of all that depend only on the "
                   "segment and the whole seconds spent in it, fitted to the scored seconds themselves"}};
-  out["procedure_span"] = args.has("lengths")
-                              ? "first phase start to the video end (--lengths)"
-                              : "first phase start to the end of the last annotated phase";
+  out["procedure_span"] = std::string(origin == "video" ? "video start" : "first phase start") + " to " +
+                          (args.has("lengths") ? "the video end (--lengths)" : "the end of the last annotated phase");
   std::cout << out.dump(2) << "\n";
   if (const auto f = args.get_optional("save-model")) {
     const auto all = an::LearnValidatedModel(procs, "learned", {}, options, selection);

@@ -70,6 +70,8 @@ analytics::ProcedureModel ParseProcedureModel(const std::string& text, const std
   m.procedure_effect_sd = Number(j, "procedure_effect_sd", source, "", 0.0);
   m.total = Law(j, "total", source, "");
   m.mean_total_s = Number(j, "mean_total_s", source, "", m.total.Mean());
+  m.lead_in = Law(j, "lead_in", source, "", m.lead_in);
+  m.lead_in_presence = Number(j, "lead_in_presence", source, "", 0.0);
   if (!j.contains("phases") || !j["phases"].is_array()) Fail(source, "phases", "must be an array");
   for (std::size_t i = 0; i < j["phases"].size(); ++i) {
     const json& p = j["phases"][i];
@@ -106,6 +108,10 @@ std::string ProcedureModelToJson(const analytics::ProcedureModel& m) {
   j["procedure_effect_sd"] = m.procedure_effect_sd;
   j["total"] = LawJson(m.total);
   j["mean_total_s"] = m.mean_total_s;
+  if (m.lead_in_presence > 0) {
+    j["lead_in"] = LawJson(m.lead_in);
+    j["lead_in_presence"] = m.lead_in_presence;
+  }
   j["phases"] = json::array();
   for (const auto& p : m.phases) {
     json pj = {{"name", p.name}, {"duration", LawJson(p.duration)}, {"presence", p.presence},

@@ -28,6 +28,13 @@ TEST_CASE("a model survives a JSON round trip and bad files name the field", "[p
   REQUIRE(back.phases.size() == m.phases.size());
   CHECK(back.phases[3].duration.log_mean == m.phases[3].duration.log_mean);
   CHECK(back.phases[3].signature == m.phases[3].signature);
+  CHECK(back.lead_in_presence == 0);
+  auto led = m;
+  led.lead_in = {4.0, 0.5};
+  led.lead_in_presence = 0.75;
+  const auto led_back = st::server::ParseProcedureModel(st::server::ProcedureModelToJson(led), "lead-in");
+  CHECK(led_back.lead_in.log_mean == 4.0);
+  CHECK(led_back.lead_in_presence == 0.75);
   CHECK(back.procedure_effect_sd == m.procedure_effect_sd);
   CHECK_THROWS_WITH(st::server::ParseProcedureModel("{", "m.json"), Catch::Contains("m.json") && Catch::Contains("JSON"));
   CHECK_THROWS_WITH(st::server::ParseProcedureModel(R"({"name": "x", "total": {"log_mean": 7, "log_sd": 0.5},
