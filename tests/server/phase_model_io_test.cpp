@@ -75,6 +75,16 @@ TEST_CASE("leave-one-out remaining time on POEM stays at its measured 0.76 of th
   CHECK(c.seconds == r.seconds);
   CHECK(c.in_sample_model_mae_s < r.mae_s);
   CHECK(c.segment_time_optimum_mae_s < c.in_sample_model_mae_s);
+
+  // From the video start (`eval phases --origin video`): the 550 to 1400 s before the first phase are a
+  // lead-in; measured 0.728.
+  auto from_video = procs;
+  for (auto& p : from_video)
+    for (auto& a : p.annotations) a.start_s = 0.0;
+  const auto v = an::EvaluateLeaveOneOut(from_video);
+  INFO("from the video start: mae " << v.mae_s << " s, baseline " << v.baseline_mae_s << " s");
+  CHECK(v.seconds > r.seconds);
+  CHECK(v.ratio <= 0.74);
 }
 
 TEST_CASE("safety rules are read from JSON and bad ones name the field", "[phase][io]") {
