@@ -37,7 +37,7 @@ LaparoscopeFrameSpec SweepSpec(int i, int n) {
 }
 
 struct Errors {
-  std::vector<double> tip_px, angle_deg, tip_mm, row_diff_px;
+  std::vector<double> tip_px, angle_deg, tip_mm, row_diff_px, disparity_px;
   int found = 0;
 };
 
@@ -91,10 +91,14 @@ Errors StereoErrors() {
     e.tip_px.push_back((t.tip_px - truth.tip_px).norm());
     e.tip_mm.push_back((*t.tip_in_camera_mm - truth.tip_in_camera).norm());
     // A rectified rig: the two tips of one physical point share their row.
-    if (t.right_tip_px) e.row_diff_px.push_back(std::abs(t.tip_px.y() - t.right_tip_px->y()));
+    if (!t.right_tip_px) continue;
+    e.row_diff_px.push_back(std::abs(t.tip_px.y() - t.right_tip_px->y()));
+    const double truth_disparity = truth.tip_px.x() - frame.right.instruments.front().tip_px.x();
+    e.disparity_px.push_back(std::abs(t.tip_px.x() - t.right_tip_px->x() - truth_disparity));
   }
   WARN("rendered stereo: found " << e.found << "/" << kFrames << ", 2D tip median " << Median(e.tip_px)
-                                 << " px, 3D tip median " << Median(e.tip_mm) << " mm");
+                                 << " px, 3D tip median " << Median(e.tip_mm) << " mm, disparity error median "
+                                 << Median(e.disparity_px) << " px");
   return e;
 }
 
@@ -115,7 +119,6 @@ TEST_CASE("the stereo tip tracker reports both tips of one physical point", "[vi
   CHECK(e.found >= kFrames - 2);
   REQUIRE(!e.row_diff_px.empty());
   CHECK(*std::max_element(e.row_diff_px.begin(), e.row_diff_px.end()) <= 0.5);
-  CHECK(Median(e.tip_mm) <= 20.0);  // this build: 17.0 mm; the issue's 1.5 mm is the hidden target below
 }
 
 // Not met by this build (see the report of issue 6): the tip stops where the black shaft ends when the
@@ -126,9 +129,13 @@ TEST_CASE("the Frangi tracker finds the tip of a rendered grasper in 2D and 3D",
   CHECK(Median(e.tip_mm) <= 3.0);
 }
 
-TEST_CASE("the stereo tip tracker triangulates a rendered grasper with a 5 mm baseline", "[.][rendered-targets]") {
+// The tip at the end of the jaws (stereo_head_end.h) and its depth by matching the head along the
+// epipolar line (stereo_tip_disparity.h): at 100 mm one pixel of disparity is ~4 mm of depth, so 1.5 mm
+// needs the disparity to a few tenths of a pixel.
+TEST_CASE("the stereo tip tracker triangulates a rendered grasper with a 5 mm baseline", "[vision][endoscope][rendered]") {
   const Errors e = StereoErrors();
   CHECK(e.found >= kFrames - 2);
   CHECK(Median(e.tip_px) <= 3.0);
   CHECK(Median(e.tip_mm) <= 1.5);
+  CHECK(Median(e.disparity_px) <= 0.3);
 }

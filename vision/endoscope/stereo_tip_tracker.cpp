@@ -64,6 +64,9 @@ std::string StereoTipTrackerOptions::Check() const {
   if (!(hough_width_px >= 64)) return "hough_width_px must be at least 64";
   if (!(max_width_ratio > 1)) return "max_width_ratio must be above 1";
   if (!(min_epipolar_deg > 0 && min_epipolar_deg < 90)) return "min_epipolar_deg must be in (0, 90)";
+  if (auto e = head.Check(); !e.empty()) return "head: " + e;
+  if (auto e = pair_check.Check(); !e.empty()) return "pair_check: " + e;
+  if (auto e = disparity.Check(); !e.empty()) return "disparity: " + e;
   return "";
 }
 
@@ -98,7 +101,14 @@ TrackedFrame StereoTipTracker::track(const cv::Mat& left, const cv::Mat& right) 
                    const std::vector<Found>& taken) -> std::optional<Found> {
     for (const ShaftPair& l : ls) {
       bool used = false;
-      for (const Found& f : taken) used = used || (f.l.tip_px - l.tip_px).norm() < 0.5 * l.separation_px;
+      // Another pair of a shaft already taken: its axis nearly parallel and within the taken strip (a
+      // shorter segment of the same border pairs with the other border again).
+      for (const Found& f : taken) {
+        const ImageLine a = AxisOf(f.l), b = AxisOf(l);
+        const bool parallel = std::abs(a.dir.dot(b.dir)) > std::cos(options_.pairs.max_pair_angle_deg * kPi / 180.0);
+        used = used || (f.l.tip_px - l.tip_px).norm() < 0.5 * l.separation_px ||
+               (parallel && std::abs(a.signed_distance(b.point_px)) < 0.5 * (f.l.separation_px + l.separation_px));
+      }
       if (used) continue;
       const ImageLine al = AxisOf(l);
       const Eigen::Vector2d ul = stereo_.left.undistort_px(l.tip_px);
@@ -140,14 +150,22 @@ TrackedFrame StereoTipTracker::track(const cv::Mat& left, const cv::Mat& right) 
   };
   const auto left_segments = segments_of(left);
   const auto right_segments = segments_of(right);
+  auto shafts = [&](std::vector<ShaftPair> pairs, const cv::Mat& image) {
+    if (options_.check_pairs) {
+      pairs.erase(std::remove_if(pairs.begin(), pairs.end(),
+                                 [&](const ShaftPair& p) { return !PairBoundsShaft(image, p, options_.pair_check); }),
+                  pairs.end());
+    }
+    return pairs;
+  };
   for (size_t i = 0; i < tracks_.size(); ++i) {
-    const auto ls = PairSegments(left_segments, left.size(), options_.pairs, tracks_[i].left_tip);
-    const auto rs = PairSegments(right_segments, right.size(), options_.pairs, tracks_[i].right_tip);
+    const auto ls = shafts(PairSegments(left_segments, left.size(), options_.pairs, tracks_[i].left_tip), left);
+    const auto rs = shafts(PairSegments(right_segments, right.size(), options_.pairs, tracks_[i].right_tip), right);
     if (auto f = match(ls, rs, static_cast<int>(i), found)) found.push_back(*f);
   }
   if (static_cast<int>(found.size()) < options_.max_instruments) {
-    const auto ls = PairSegments(left_segments, left.size(), options_.pairs);
-    const auto rs = PairSegments(right_segments, right.size(), options_.pairs);
+    const auto ls = shafts(PairSegments(left_segments, left.size(), options_.pairs), left);
+    const auto rs = shafts(PairSegments(right_segments, right.size(), options_.pairs), right);
     while (static_cast<int>(found.size()) < options_.max_instruments) {
       auto f = match(ls, rs, -1, found);
       if (!f) break;
@@ -183,8 +201,20 @@ TrackedFrame StereoTipTracker::track(const cv::Mat& left, const cv::Mat& right) 
       }
     }
     t.confidence = std::clamp(f.l.length_px / diagonal, 0.0, 1.0);
-    // Depth: a fitted model when given, else triangulation.
-    if (options_.depth_model) {
+    const Eigen::Vector2d left_shaft_end = f.l.tip_px, right_shaft_end = f.r.tip_px;
+    std::optional<TipDepth> matched;
+    if (options_.match_head) {
+      if (auto head = FindHeadEnd(left, t, options_.head)) {
+        matched = MatchTipDepth(stereo_, left, right, t, *head, options_.disparity);
+        if (matched) t.axis.point_px = t.tip_px = f.l.tip_px = head->tip_px;
+      }
+    }
+    // Depth: a fitted model when given, else the head's match, else triangulation.
+    if (matched && !options_.depth_model) {
+      t.tip_in_camera_mm = matched->tip_in_left_mm;
+      f.r.tip_px = matched->right_tip_px;
+    } else if (options_.depth_model) {
+      if (matched) f.r.tip_px = matched->right_tip_px;
       const double disparity = (f.l.tip_px - f.r.tip_px).norm();
       if (auto z = options_.depth_model->depth_mm(f.l.tip_px, disparity); z && *z > 0) {
         t.tip_in_camera_mm = PointFromDepth(stereo_.left, f.l.tip_px, *z);
@@ -194,7 +224,7 @@ TrackedFrame StereoTipTracker::track(const cv::Mat& left, const cv::Mat& right) 
           TipOnAxes(stereo_, f.l.tip_px, f.r.tip_px, AxisOf(f.l), AxisOf(f.r), options_.min_epipolar_deg);
       if (t.tip_in_camera_mm) {
         // Both channels report the projections of the one 3D tip.
-        t.tip_px = f.l.tip_px = stereo_.left.project(*t.tip_in_camera_mm);
+        t.axis.point_px = t.tip_px = f.l.tip_px = stereo_.left.project(*t.tip_in_camera_mm);
         f.r.tip_px = stereo_.right.project(stereo_.right_from_left * *t.tip_in_camera_mm);
       } else {
         t.tip_in_camera_mm = TriangulateMidpoint(stereo_, f.l.tip_px, f.r.tip_px);
@@ -215,13 +245,13 @@ TrackedFrame StereoTipTracker::track(const cv::Mat& left, const cv::Mat& right) 
     }
     if (f.track >= 0) {
       Track& tr = tracks_[static_cast<size_t>(f.track)];
-      tr.left_tip = f.l.tip_px;
-      tr.right_tip = f.r.tip_px;
+      tr.left_tip = left_shaft_end;
+      tr.right_tip = right_shaft_end;
       tr.misses = 0;
       seen[static_cast<size_t>(f.track)] = true;
       t.track_id = tr.id;
     } else {
-      tracks_.push_back({next_id_, f.l.tip_px, f.r.tip_px, 0});
+      tracks_.push_back({next_id_, left_shaft_end, right_shaft_end, 0});
       seen.push_back(true);
       t.track_id = next_id_++;
     }

@@ -1,11 +1,20 @@
 // Stereo tip tracker after Dockter, Sweet and Kowalewski (IROS 2014): the shaft line pairs of
 // hough_shafts.h found in each channel independently, the tip at the pair's endpoints nearest the prior
 // (the last tip of the track, the image centre at initialisation), left and right pairs matched by shaft
-// angle and (for a rectified or near-rectified rig) tip row, depth from the tips by calibrated
-// triangulation or by a fitted empirical model (stereo_depth.h). Our change to the paper: triangulation
-// cuts each channel's tip ray with the other channel's axis plane, so the 3D tip is one point of the 3D
-// axis and both reported tips are its projections (the channels' own tips may lie apart along the shaft). The 3D axis is the intersection of the
+// angle, (for a rectified or near-rectified rig) tip row and width, depth from the tips by calibrated
+// triangulation or by a fitted empirical model (stereo_depth.h). The 3D axis is the intersection of the
 // planes spanned by each channel's axis line and its camera centre.
+// Our changes to the paper, in order:
+//  - pairs are kept only when grey between their borders and chromatic beyond both (stereo_pair_check.h),
+//    which drops a border paired with the highlight stripe along a lit shaft; a pair on a shaft already
+//    taken is not a second instrument;
+//  - both channels' borders and shaft ends to sub-pixel (border_refine.h);
+//  - the tip at the end of the head beyond the shaft, the jaws (stereo_head_end.h), in the left channel;
+//  - its depth by matching the head along the epipolar line, with the disparity's change along the
+//    shaft (stereo_tip_disparity.h); the right tip is the 3D tip's projection.
+// When the head or its match fails, the shaft's end is the tip and each channel's tip ray is cut with the
+// other channel's axis plane, so the 3D tip is one point of the 3D axis and both reported tips are its
+// projections.
 //
 // Thread-safety: a StereoTipTracker keeps the previous frame's tracks; one per stream, one thread.
 #pragma once
@@ -17,6 +26,9 @@
 #include "vision/endoscope/hough_shafts.h"
 #include "vision/endoscope/instrument_track.h"
 #include "vision/endoscope/stereo_depth.h"
+#include "vision/endoscope/stereo_head_end.h"
+#include "vision/endoscope/stereo_pair_check.h"
+#include "vision/endoscope/stereo_tip_disparity.h"
 
 namespace st::vision {
 
@@ -43,6 +55,16 @@ struct StereoTipTrackerOptions {
   // ill-conditioned (a shaft along the epipolar lines) and the midpoint of the tip rays is taken instead.
   // 10 degrees: the cut's depth error grows as 1 / sin of the angle, ~6x the image tip error there.
   double min_epipolar_deg = 10.0;
+  // Keep only pairs grey between their borders and chromatic beyond both (stereo_pair_check.h): a
+  // border paired with the highlight stripe along the shaft is dropped before the left-right match.
+  bool check_pairs = true;
+  ShaftPairCheckOptions pair_check;
+  // The tip at the end of the head (the jaws beyond the black shaft, stereo_head_end.h) in the left
+  // channel, and its depth by matching the head along the epipolar line (stereo_tip_disparity.h); when
+  // either fails, the shaft's end and the axis-plane cut above.
+  bool match_head = true;
+  HeadEndOptions head;
+  TipDisparityOptions disparity;
   // Depth from an empirical model instead of triangulation, when given.
   std::optional<DepthModel> depth_model;
   std::string Check() const;
