@@ -12,6 +12,7 @@
 
 #include "vision/endoscope/stereo_head_end.h"
 #include "vision/endoscope/stereo_pair_check.h"
+#include "vision/endoscope/stereo_tip_disparity.h"
 
 using namespace st::vision;
 
@@ -26,8 +27,8 @@ double SegmentDistance(double x, double y, double x0, double y0, double x1, doub
   return std::hypot(x - x0 - t * dx, y - y0 - t * dy);
 }
 
-Eigen::Vector3d Tissue(double u, double y) {
-  if (std::hypot(u - 335.0, y - kRow) < 7.0) return Eigen::Vector3d(252, 252, 255);  // a wet highlight
+Eigen::Vector3d Tissue(double u, double y, bool highlight) {
+  if (highlight && std::hypot(u - 335.0, y - kRow) < 7.0) return Eigen::Vector3d(252, 252, 255);  // a wet highlight
   const double t = 20.0 * std::sin(0.21 * u) * std::cos(0.17 * y) + 12.0 * std::sin(0.05 * u + 0.11 * y);
   return Eigen::Vector3d(130 + 0.3 * t, 115 + 0.5 * t, 225 + 0.2 * t);
 }
@@ -47,7 +48,9 @@ std::optional<Eigen::Vector3d> Instrument(double x, double y) {
 }
 
 // 3 x 3 supersampled; right: the instrument at disparity d0 + g (x - kTipX), the tissue at tissue_d.
-cv::Mat Draw(bool right, double d0, double g, double tissue_d, unsigned seed) {
+// highlight: the wet highlight past the jaws (in the right view it may abut the jaws' end, whose edge
+// then differs from the left one's: the match is biased by up to a pixel there, see MatchTipDepth).
+cv::Mat Draw(bool right, double d0, double g, double tissue_d, unsigned seed, bool highlight = true) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, 2.0);
   cv::Mat image(480, 640, CV_32FC3);
@@ -60,7 +63,7 @@ cv::Mat Draw(bool right, double d0, double g, double tissue_d, unsigned seed) {
           // Left x seen at right xr: xr = xl - (d0 + g (xl - kTipX)).
           const double xl = right ? (xr + d0 - g * kTipX) / (1.0 - g) : xr;
           const auto c = Instrument(xl, yr);
-          sum += c ? *c : Tissue(right ? xr + tissue_d : xr, yr);
+          sum += c ? *c : Tissue(right ? xr + tissue_d : xr, yr, highlight);
         }
       }
       sum /= 9.0;
@@ -97,6 +100,37 @@ TEST_CASE("the head's end is found past the shaft, not at a highlight beyond it"
   REQUIRE(head);
   CHECK(std::abs(head->tip_px.x() - kTipX) <= 1.0);
   CHECK(std::abs(head->tip_px.y() - kRow) <= 0.01);
+}
+
+TEST_CASE("the tip's depth comes from matching the head along the epipolar line", "[vision][endoscope][stereo]") {
+  StereoCamera stereo;
+  stereo.left = stereo.right = PinholeCamera::FromFieldOfView(640, 480, 70.0 * kPi / 180.0);
+  stereo.right_from_left.translation() = Eigen::Vector3d(-5.0, 0, 0);
+  const double fb = stereo.left.fx * 5.0;
+  {  // the right view the left one moved by 23 px
+    const cv::Mat left = Draw(false, 0, 0, 0, 2, false);
+    cv::Mat right;
+    const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, -23.0, 0, 1, 0);
+    cv::warpAffine(left, right, shift, left.size());
+    const auto head = FindHeadEnd(left, Shaft(), HeadEndOptions{});
+    REQUIRE(head);
+    const auto depth = MatchTipDepth(stereo, left, right, Shaft(), *head, TipDisparityOptions{});
+    REQUIRE(depth);
+    CHECK(std::abs(head->tip_px.x() - depth->right_tip_px.x() - 23.0) <= 0.05);
+  }
+  for (const double g : {0.0, 0.02}) {  // the shaft parallel to the image, or nearer towards the handle
+    const double d0 = 23.3;
+    // No highlight: one abutting the jaws' end in the right view only biases the match (0.4-0.9 px here).
+    const cv::Mat left = Draw(false, 0, 0, 0, 2, false), right = Draw(true, d0, g, 13.0, 3, false);
+    const auto head = FindHeadEnd(left, Shaft(), HeadEndOptions{});
+    REQUIRE(head);
+    const auto depth = MatchTipDepth(stereo, left, right, Shaft(), *head, TipDisparityOptions{});
+    REQUIRE(depth);
+    // The disparity the instrument has at the found tip.
+    const double truth = d0 + g * (head->tip_px.x() - kTipX);
+    CHECK(std::abs(head->tip_px.x() - depth->right_tip_px.x() - truth) <= 0.15);
+    CHECK(std::abs(depth->depth_mm - fb / truth) <= 0.15 / truth * depth->depth_mm);
+  }
 }
 
 TEST_CASE("a shaft border paired with the highlight stripe does not bound a shaft", "[vision][endoscope][stereo]") {

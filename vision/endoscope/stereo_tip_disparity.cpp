@@ -19,6 +19,9 @@ struct TemplatePixel {
 // slope * s along the epipolar direction epi, over every stride-th pixel; +inf when any sample falls outside.
 double Cost(const cv::Mat& right, const std::vector<TemplatePixel>& tpl, const Eigen::Vector2d& centre, size_t stride,
             const Eigen::Vector2d& epi = Eigen::Vector2d::Zero(), double slope = 0, double s_ref = 0) {
+  // Truncated: a template pixel on the head's silhouette sees other tissue behind it in the other view
+  // (a highlight next to the jaws in one view only), and such outliers must not pull the match.
+  constexpr float cap = 3 * 24.0f * 24.0f;
   double sum = 0;
   for (size_t i = 0; i < tpl.size(); i += stride) {
     const TemplatePixel& t = tpl[i];
@@ -33,7 +36,7 @@ double Cost(const cv::Mat& right, const std::vector<TemplatePixel>& tpl, const E
     const float vb = w00 * r0[0][0] + w01 * r0[1][0] + w10 * r1[0][0] + w11 * r1[1][0] - t.b;
     const float vg = w00 * r0[0][1] + w01 * r0[1][1] + w10 * r1[0][1] + w11 * r1[1][1] - t.g;
     const float vr = w00 * r0[0][2] + w01 * r0[1][2] + w10 * r1[0][2] + w11 * r1[1][2] - t.r;
-    sum += vb * vb + vg * vg + vr * vr;
+    sum += std::min(vb * vb + vg * vg + vr * vr, cap);
   }
   return sum;
 }
@@ -42,7 +45,7 @@ double Cost(const cv::Mat& right, const std::vector<TemplatePixel>& tpl, const E
 
 std::string TipDisparityOptions::Check() const {
   if (!(min_depth_mm > 0 && max_depth_mm > min_depth_mm)) return "need 0 < min_depth_mm < max_depth_mm";
-  if (!(behind_widths >= 0)) return "behind_widths must not be negative";
+  if (!(behind_widths >= 0 && beyond_widths >= 0)) return "behind_widths and beyond_widths must not be negative";
   if (!(band_widths > 0)) return "band_widths must be positive";
   if (!(min_coverage > 0 && min_coverage <= 1)) return "min_coverage must be in (0, 1]";
   if (min_template_px < 4 || max_template_px < min_template_px) return "need 4 <= min_template_px <= max_template_px";
@@ -56,7 +59,7 @@ std::optional<TipDepth> MatchTipDepth(const StereoCamera& stereo, const cv::Mat&
   const Eigen::Vector2d tip = head.tip_px, ahead = -shaft.axis.dir, side(-ahead.y(), ahead.x());
   const Eigen::Vector2d shaft_end = shaft.tip_px;
   const double width = std::abs(shaft.borders[0].signed_distance(shaft_end) - shaft.borders[1].signed_distance(shaft_end));
-  const double s0 = -o.behind_widths * width, s1 = head.end_station_px + 0.5 * width;
+  const double s0 = -o.behind_widths * width, s1 = head.end_station_px + o.beyond_widths * width;
   const double band = o.band_widths * width;
   // Template: the instrument's pixels in the oriented box, at their integer positions.
   std::vector<Eigen::Vector2d> corners;
@@ -96,7 +99,7 @@ std::optional<TipDepth> MatchTipDepth(const StereoCamera& stereo, const cv::Mat&
   int best = -1;
   double best_cost = std::numeric_limits<double>::infinity();
   for (int k = 0; k <= steps; ++k) {
-    const double c = Cost(right, tpl, right_at(rho_of(k)), 2 * stride);
+    const double c = Cost(right, tpl, right_at(rho_of(k)), 4 * stride);
     if (c < best_cost) {
       best_cost = c;
       best = k;
@@ -119,18 +122,6 @@ std::optional<TipDepth> MatchTipDepth(const StereoCamera& stereo, const cv::Mat&
   // The change over the template: a grid of half pixels up to a quarter of the disparity either way.
   const double disparity_px = (right_at(rho_of(best)) - tip).norm();
   double u = 0, v = 0, c0 = cost_at(0, 0, stride);
-  for (double g = 0.5; g <= std::max(1.0, 0.25 * disparity_px); g += 0.5) {
-    for (double sign : {-1.0, 1.0}) {
-      for (double du : {-1.0, 0.0, 1.0}) {
-        const double c = cost_at(du, sign * g, stride);
-        if (c < c0) {
-          c0 = c;
-          u = du;
-          v = sign * g;
-        }
-      }
-    }
-  }
   auto descend = [&](double& x, double h, bool is_u) {
     const double cm = is_u ? cost_at(u - h, v, stride) : cost_at(u, v - h, stride);
     const double cp = is_u ? cost_at(u + h, v, stride) : cost_at(u, v + h, stride);
@@ -147,6 +138,19 @@ std::optional<TipDepth> MatchTipDepth(const StereoCamera& stereo, const cv::Mat&
     }
     return true;
   };
+  // The shift at v = 0 first: with u off, the grid on v would bend the template to make up for it.
+  for (double h : {0.5, 0.25, 0.12}) {
+    if (!descend(u, h, true)) return std::nullopt;
+  }
+  for (double g = 0.5; g <= std::max(1.0, 0.25 * disparity_px); g += 0.5) {
+    for (double sign : {-1.0, 1.0}) {
+      const double c = cost_at(u, sign * g, stride);
+      if (c < c0) {
+        c0 = c;
+        v = sign * g;
+      }
+    }
+  }
   for (double h : {0.5, 0.25, 0.12, 0.06, 0.03}) {
     if (!descend(u, h, true) || !descend(v, h, false)) return std::nullopt;
   }

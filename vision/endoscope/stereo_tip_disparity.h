@@ -5,12 +5,15 @@
 // stereo_head_end.h) are the template; tissue around it sits at another depth and is left out.
 //
 // Search: the left tip ray p(rho) = ray / rho (inverse depth rho, ray with z = 1), projected into the right
-// channel at q(rho); the template is moved rigidly by q(rho) - tip_left (exact for a rectified rig, and
-// for a near-rectified calibrated one over a template of a few tens of pixels). Cost: the sum over the
-// template pixels t of |I_left(t) - I_right(t + q(rho) - tip_left)|^2 over B, G, R, the right image
-// bilinear. Coarse: rho in steps moving q by one pixel over the depth range, on every other template
-// pixel; fine: the full template at the best step and its neighbours, a parabola through the three gives
-// the sub-pixel minimum (in rho, linear in the image shift for a rectified rig).
+// channel at q(rho); the template is moved by q(rho) - tip_left along the epipolar direction e (exact for
+// a rectified rig, and for a near-rectified calibrated one over a template of a few tens of pixels), each
+// pixel further by v (s - s_c) e, s its station along the axis over the template's length and s_c their
+// mean: the shaft behind the tip is nearer or farther than the tip, and a rigid template measures the
+// disparity of its mean station (1.5-3.6 px too much for the tip at 50-80 mm on rendered scenes).
+// Cost: the sum over the template pixels of the squared B, G, R differences, the right image bilinear.
+// Coarse: rho in steps moving q by one pixel over the depth range, on every fourth template pixel. Fine:
+// v on a half-pixel grid, then the shift u at s_c and v by coordinate descent with a parabola through
+// three costs and halving steps. The tip's shift is u - v s_c.
 // Thread-safety: free functions on values; safe from any thread.
 #pragma once
 #include <Eigen/Core>
@@ -28,13 +31,15 @@ struct TipDisparityOptions {
   // Depth range searched, mm: from just beyond the lens to past the far side of an insufflated abdomen.
   double min_depth_mm = 15.0;
   double max_depth_mm = 400.0;
-  // Template: from this many shaft widths behind the shaft's end to one jaw radius beyond the head's end,
+  // Template: from behind_widths shaft widths behind the shaft's end to beyond_widths past the head's
+  // silhouette end (its blurred edge, not the tissue or highlights beyond, which sit at another depth),
   // across +-band_widths shaft widths; pixels with at least min_coverage instrument coverage.
   double behind_widths = 1.0;
+  double beyond_widths = 0.1;
   double band_widths = 1.0;
   double min_coverage = 0.5;
   // Template pixels at most: beyond it they are taken on a regular sub-grid (cost, not precision, grows).
-  int max_template_px = 4000;
+  int max_template_px = 1500;
   int min_template_px = 40;
   std::string Check() const;
 };
