@@ -15,13 +15,14 @@ int IsTissue(const cv::Mat& bgr, const Eigen::Vector2d& p, const ShaftPairCheckO
   if (std::max({v[0], v[1], v[2]}) >= o.clipped_level) return 0;
   const double grey = (v[0] + v[1] + v[2]) / 3.0;
   const double c = std::sqrt((v[0] - grey) * (v[0] - grey) + (v[1] - grey) * (v[1] - grey) + (v[2] - grey) * (v[2] - grey));
-  return c >= o.min_tissue_chroma ? 1 : 0;
+  return c >= o.min_tissue_chroma * (grey + o.dark_level) ? 1 : 0;
 }
 
 }  // namespace
 
 std::string ShaftPairCheckOptions::Check() const {
   if (!(min_tissue_chroma > 0)) return "min_tissue_chroma must be positive";
+  if (!(dark_level > 0)) return "dark_level must be positive";
   if (!(clipped_level > 0 && clipped_level <= 255)) return "clipped_level must be in (0, 255]";
   if (!(outside_widths > 0)) return "outside_widths must be positive";
   if (!(min_inside_grey >= 0 && min_inside_grey <= 1)) return "min_inside_grey must be in [0, 1]";

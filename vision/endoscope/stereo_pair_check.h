@@ -3,7 +3,8 @@
 // both borders they are chromatic. The long highlight stripe along a lit shaft makes border-like
 // segments too; a pair of one border and that stripe is grey inside but grey beyond the stripe as well,
 // and fails the test. A pixel is chromatic when its chroma (BGR minus its grey level) is at least
-// min_tissue_chroma long and no channel is clipped (a clipped highlight has lost its colour).
+// min_tissue_chroma times its grey level (plus dark_level) long and no channel is clipped (a clipped
+// highlight has lost its colour).
 // Thread-safety: free functions on values; safe from any thread.
 #pragma once
 #include <string>
@@ -15,9 +16,12 @@
 namespace st::vision {
 
 struct ShaftPairCheckOptions {
-  // Chroma length (BGR levels) from which a pixel is tissue: perfused tissue is 50-110, a grey
-  // instrument under sensor noise below 10.
-  double min_tissue_chroma = 20.0;
+  // Chroma length over (grey level + dark_level) from which a pixel is tissue: the ratio stays with the
+  // tissue in the instrument's shadow or in blood, where the chroma's length itself drops; perfused
+  // tissue is 0.5-0.9, steel ~0, the black shaft under sensor noise ~0.15 (dark_level keeps noise on black
+  // from counting as colour).
+  double min_tissue_chroma = 0.3;
+  double dark_level = 10.0;
   double clipped_level = 250.0;
   // Offset of the outside samples beyond each border: this share of the pair's width, at least 2 px.
   double outside_widths = 0.25;

@@ -151,10 +151,11 @@ TrackedFrame StereoTipTracker::track(const cv::Mat& left, const cv::Mat& right) 
   const auto left_segments = segments_of(left);
   const auto right_segments = segments_of(right);
   auto shafts = [&](std::vector<ShaftPair> pairs, const cv::Mat& image) {
+    // The pairs bounding a shaft first, each group still longest first: when a border is lost against
+    // something as dark as the shaft (blood, shadow), a border and the highlight stripe is all there is.
     if (options_.check_pairs) {
-      pairs.erase(std::remove_if(pairs.begin(), pairs.end(),
-                                 [&](const ShaftPair& p) { return !PairBoundsShaft(image, p, options_.pair_check); }),
-                  pairs.end());
+      std::stable_partition(pairs.begin(), pairs.end(),
+                            [&](const ShaftPair& p) { return PairBoundsShaft(image, p, options_.pair_check); });
     }
     return pairs;
   };
@@ -229,6 +230,12 @@ TrackedFrame StereoTipTracker::track(const cv::Mat& left, const cv::Mat& right) 
       } else {
         t.tip_in_camera_mm = TriangulateMidpoint(stereo_, f.l.tip_px, f.r.tip_px);
       }
+    }
+    // Outside the depth range searched by the match, a depth is a mismatch of the fallbacks (the shaft's
+    // ends of two different things): no 3D tip rather than one metres away.
+    if (t.tip_in_camera_mm &&
+        !(t.tip_in_camera_mm->z() >= options_.disparity.min_depth_mm && t.tip_in_camera_mm->z() <= options_.disparity.max_depth_mm)) {
+      t.tip_in_camera_mm.reset();
     }
     t.right_tip_px = f.r.tip_px;
     // 3D axis: the planes of both channels' axis lines meet in it.

@@ -5,9 +5,9 @@
 // triangulation or by a fitted empirical model (stereo_depth.h). The 3D axis is the intersection of the
 // planes spanned by each channel's axis line and its camera centre.
 // Our changes to the paper, in order:
-//  - pairs are kept only when grey between their borders and chromatic beyond both (stereo_pair_check.h),
-//    which drops a border paired with the highlight stripe along a lit shaft; a pair on a shaft already
-//    taken is not a second instrument;
+//  - pairs grey between their borders and chromatic beyond both (stereo_pair_check.h) are tried first,
+//    before a border paired with the highlight stripe along a lit shaft; a pair on a shaft already taken
+//    is not a second instrument;
 //  - both channels' borders and shaft ends to sub-pixel (border_refine.h);
 //  - the tip at the end of the head beyond the shaft, the jaws (stereo_head_end.h), in the left channel;
 //  - its depth by matching the head along the epipolar line, with the disparity's change along the
@@ -55,8 +55,8 @@ struct StereoTipTrackerOptions {
   // ill-conditioned (a shaft along the epipolar lines) and the midpoint of the tip rays is taken instead.
   // 10 degrees: the cut's depth error grows as 1 / sin of the angle, ~6x the image tip error there.
   double min_epipolar_deg = 10.0;
-  // Keep only pairs grey between their borders and chromatic beyond both (stereo_pair_check.h): a
-  // border paired with the highlight stripe along the shaft is dropped before the left-right match.
+  // Pairs grey between their borders and chromatic beyond both (stereo_pair_check.h) are tried first in
+  // the left-right match: a border paired with the highlight stripe along the shaft comes after them.
   bool check_pairs = true;
   ShaftPairCheckOptions pair_check;
   // The tip at the end of the head (the jaws beyond the black shaft, stereo_head_end.h) in the left
