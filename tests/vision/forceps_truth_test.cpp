@@ -2,8 +2,10 @@
 // pixels of the rendered mask, the jaws have the catalogue length, and the opening is the angle between them.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -74,4 +76,30 @@ TEST_CASE("the 3D jaw opening is recovered from exact parts and the rendered sha
   }
   std::sort(errors.begin(), errors.end());
   CHECK(errors[errors.size() / 2] <= 5.0);
+}
+
+TEST_CASE("the previous opening chooses between equally good 3D jaw fits, never a worse one", "[vision][forceps]") {
+  const PinholeCamera camera = ForcepsCamera();
+  const LaparoscopeRenderer renderer(camera, ForcepsTissue(6));
+  std::mt19937_64 rng(23);
+  const ForcepsOpeningOptions options;
+  std::vector<double> free_errors, continued_errors;
+  for (int k = 0; k < 20; ++k) {
+    const LaparoscopeFrameSpec spec = RandomForcepsFrame(rng, camera);
+    const LaparoscopeFrame frame = renderer.Render(spec);
+    const ForcepsTruth t = ComputeForcepsTruth(camera, spec.scene_from_camera, spec.instruments.front());
+    const PartPoints parts{t.left_tip_px, t.right_tip_px, t.joint_px, t.shaft_point_px};
+    const auto free = FitForcepsOpening(frame.image, camera, parts, options);
+    // A previous frame 2 degrees away from the truth, as a jaw moves between frames.
+    const auto continued = FitForcepsOpening(frame.image, camera, parts, options, t.opening_rad + 2.0 * M_PI / 180.0);
+    REQUIRE(free);
+    REQUIRE(continued);
+    CHECK(continued->rms_px <= free->rms_px + options.equal_fit_rms_px + 1e-9);
+    free_errors.push_back(std::abs(free->opening_rad - t.opening_rad) * 180.0 / M_PI);
+    continued_errors.push_back(std::abs(continued->opening_rad - t.opening_rad) * 180.0 / M_PI);
+  }
+  std::sort(free_errors.begin(), free_errors.end());
+  std::sort(continued_errors.begin(), continued_errors.end());
+  CHECK(continued_errors[continued_errors.size() / 2] <= free_errors[free_errors.size() / 2] + 1e-9);
+  CHECK(continued_errors[continued_errors.size() * 9 / 10] <= 5.0);
 }

@@ -46,7 +46,7 @@ std::optional<ForcepsConfiguration> InferForcepsPose(const PartCandidates& candi
       const Eigen::Vector2d d = C - s.px;
       const double base_cs = base_c + Evidence(s.probability) + (previous ? temporal(s.px, previous->shaft) : 0.0);
       for (size_t a = 0; a < nt; ++a)
-        for (size_t b = a; b < nt; ++b) {
+        for (size_t b = options.require_open ? a + 1 : a; b < nt; ++b) {
           const Eigen::Vector2d& A = tips[a].px;
           const Eigen::Vector2d& B = tips[b].px;
           const double la = (A - C).norm(), lb = (B - C).norm();
@@ -63,7 +63,8 @@ std::optional<ForcepsConfiguration> InferForcepsPose(const PartCandidates& candi
           double lp = base_cs + Evidence(tips[l].probability) + std::log(conn[c * nt + l]) + std::log(rlen) + std::log(cons) + std::log(rot);
           // When a = b one hypothesis explains both closed jaws: its evidence and its jaw count once.
           if (a != b) lp += Evidence(tips[r].probability) + std::log(conn[c * nt + r]);
-          if (previous) lp += temporal(parts.left, previous->left) + temporal(parts.right, previous->right);
+          const double temporal_tips = previous ? temporal(parts.left, previous->left) + temporal(parts.right, previous->right) : 0.0;
+          lp += temporal_tips;
           if (best && lp <= best->log_posterior) continue;
           best = ForcepsConfiguration{};
           best->parts = parts;
@@ -72,6 +73,7 @@ std::optional<ForcepsConfiguration> InferForcepsPose(const PartCandidates& candi
           best->unary[2] = joints[c].probability, best->unary[3] = s.probability;
           best->connectivity[0] = conn[c * nt + l], best->connectivity[1] = conn[c * nt + r];
           best->relative_length = rlen, best->consistency = cons, best->rotation = rot, best->shape = priors.Shape(parts);
+          best->temporal_tips = temporal_tips, best->closed = a == b;
         }
     }
   }

@@ -35,6 +35,9 @@ struct ForcepsCrfOptions {
   double consistency_epsilon = 0.05;
   // Shortest jaw and joint-to-shaft distance, px, for a configuration to be a forceps at all.
   double min_part_distance_px = 8.0;
+  // Only configurations with two distinct tip hypotheses (open jaws): the tracker's alternative to a closed
+  // reading, judged again with the 3D jaw model (see ForcepsTracker).
+  bool require_open = false;
   std::string Check() const;
 };
 
@@ -45,6 +48,8 @@ struct ForcepsConfiguration {
   double connectivity[2] = {0, 0};  // L, R
   double relative_length = 0, consistency = 0, rotation = 0;
   double shape = 0;                 // rotation likelihood without the outlier share (ForcepsPriors::Shape)
+  double temporal_tips = 0;         // the tips' share of log_posterior from the temporal term
+  bool closed = false;              // one hypothesis for both tips
   int configurations = 0;           // evaluated
 };
 

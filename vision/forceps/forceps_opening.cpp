@@ -42,6 +42,7 @@ std::string ForcepsOpeningOptions::Check() const {
   if (!(max_half_width_px > 3)) return "max_half_width_px must exceed 3";
   if (iterations < 1) return "iterations must be positive";
   if (!(opening_prior_px_per_rad >= 0)) return "opening_prior_px_per_rad must not be negative";
+  if (!(equal_fit_rms_px >= 0)) return "equal_fit_rms_px must not be negative";
   return "";
 }
 
@@ -91,7 +92,7 @@ std::optional<ShaftWidth> MeasureShaftWidth(const cv::Mat& image, const PartPoin
 }
 
 std::optional<ForcepsOpening> FitForcepsOpening(const cv::Mat& image, const PinholeCamera& camera, const PartPoints& parts,
-                                                const ForcepsOpeningOptions& options) {
+                                                const ForcepsOpeningOptions& options, const std::optional<double>& previous_opening_rad) {
   if (auto e = options.Check(); !e.empty()) throw std::invalid_argument("forceps opening: " + e);
   const auto width = MeasureShaftWidth(image, parts, options.max_half_width_px);
   if (!width || width->width_px < 2) return std::nullopt;
@@ -127,8 +128,7 @@ std::optional<ForcepsOpening> FitForcepsOpening(const cv::Mat& image, const Pinh
   const Eigen::Vector3d ray = camera.ray(parts.joint);
   const Eigen::Vector2d d = parts.shaft - parts.joint;
   const double image_angle = std::abs(PartAngles(parts)[1] - PartAngles(parts)[0]);
-  std::optional<ForcepsOpening> best;
-  double best_cost = 1e300;
+  std::vector<ForcepsOpening> fits;
   for (double elevation : {-0.5, 0.5})
     for (int roll = 0; roll < 4; ++roll) {
       Params x;
@@ -165,18 +165,22 @@ std::optional<ForcepsOpening> FitForcepsOpening(const cv::Mat& image, const Pinh
         }
         if (!improved) break;
       }
-      if (cost < best_cost) {
-        best_cost = cost;
-        ForcepsOpening o;
-        o.opening_rad = std::min(std::abs(x[6]), kPi);
-        o.rms_px = std::sqrt(cost / 9.0);
-        o.shaft_width_px = width->width_px;
-        o.joint_in_camera = x.head<3>();
-        o.axis_in_camera = Axis(x);
-        best = o;
-      }
+      ForcepsOpening o;
+      o.opening_rad = std::min(std::abs(x[6]), kPi);
+      o.rms_px = std::sqrt(cost / 9.0);
+      o.shaft_width_px = width->width_px;
+      o.joint_in_camera = x.head<3>();
+      o.axis_in_camera = Axis(x);
+      fits.push_back(o);
     }
-  return best;
+  const auto least = std::min_element(fits.begin(), fits.end(), [](const ForcepsOpening& a, const ForcepsOpening& b) { return a.rms_px < b.rms_px; });
+  if (!previous_opening_rad) return *least;
+  const ForcepsOpening* best = &*least;
+  for (const auto& f : fits)
+    if (f.rms_px <= least->rms_px + options.equal_fit_rms_px &&
+        std::abs(f.opening_rad - *previous_opening_rad) < std::abs(best->opening_rad - *previous_opening_rad))
+      best = &f;
+  return *best;
 }
 
 }  // namespace st::vision

@@ -31,6 +31,10 @@ struct ForcepsOpeningOptions {
   // Weak pull towards closed jaws, px of residual per rad of opening: when the jaws' plane is seen edge-on
   // both tips project to one point whatever the opening, and closed is then the likelier reading.
   double opening_prior_px_per_rad = 0.3;
+  // Fits from different starts whose rms residuals differ by less than this, px, explain the parts equally
+  // well (the mirror solutions of a foreshortened view: jaws tilted towards or away from the camera); among
+  // them the opening nearest the previous frame's is taken, as the jaws move little between frames.
+  double equal_fit_rms_px = 0.2;
   std::string Check() const;
 };
 
@@ -53,9 +57,10 @@ struct ShaftWidth {
 };
 std::optional<ShaftWidth> MeasureShaftWidth(const cv::Mat& image, const PartPoints& parts, double max_half_width_px);
 
-// image: 8-bit BGR (or grey). Throws std::invalid_argument when the options fail Check(). nullopt when the
-// shaft width is not measurable.
+// image: 8-bit BGR (or grey). previous_opening_rad: the last frame's opening, to choose between equal fits.
+// Throws std::invalid_argument when the options fail Check(). nullopt when the shaft width is not measurable.
 std::optional<ForcepsOpening> FitForcepsOpening(const cv::Mat& image, const PinholeCamera& camera, const PartPoints& parts,
-                                                const ForcepsOpeningOptions& options = {});
+                                                const ForcepsOpeningOptions& options = {},
+                                                const std::optional<double>& previous_opening_rad = std::nullopt);
 
 }  // namespace st::vision

@@ -7,6 +7,31 @@
 #include <opencv2/imgproc.hpp>
 
 namespace st::vision {
+namespace {
+
+// Whether the image beyond a tip, on the line from the joint through it, is tissue (R - G above the colour
+// gate's limit) at most of three points 4-12 px out: a true jaw tip ends the grey instrument there, a
+// point in the middle of closed jaws has jaw beyond it. The 3D jaw model cannot tell the two apart (a
+// jaw foreshortened to the point's distance fits as well), the image can. False when out of the image.
+bool EndsInTissue(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen::Vector2d& tip, double max_red_minus_green) {
+  const Eigen::Vector2d u = (tip - joint).normalized();
+  int tissue = 0;
+  for (double out : {4.0, 8.0, 12.0}) {
+    const Eigen::Vector2d p = tip + out * u;
+    const int x = static_cast<int>(std::lround(p.x())), y = static_cast<int>(std::lround(p.y()));
+    if (x < 1 || y < 1 || x + 1 >= bgr.cols || y + 1 >= bgr.rows) return false;
+    int sum = 0;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const cv::Vec3b c = bgr.at<cv::Vec3b>(y + dy, x + dx);
+        sum += static_cast<int>(c[2]) - static_cast<int>(c[1]);
+      }
+    if (sum > 9.0 * max_red_minus_green) ++tissue;
+  }
+  return tissue >= 2;
+}
+
+}  // namespace
 
 std::string ForcepsTrackerOptions::Check() const {
   if (auto e = camera.Check(); !e.empty()) return "camera: " + e;
@@ -17,6 +42,7 @@ std::string ForcepsTrackerOptions::Check() const {
   if (auto e = opening.Check(); !e.empty()) return "opening: " + e;
   if (auto e = tip_refinement.Check(); !e.empty()) return "tip refinement: " + e;
   if (!(max_opening_fit_rms_px > 0)) return "max_opening_fit_rms_px must be positive";
+  if (!(min_open_fit_rad >= 0)) return "min_open_fit_rad must not be negative";
   if (!(roi_jaw_lengths > 1 && min_roi_px > 50)) return "roi_jaw_lengths must exceed 1 and min_roi_px 50";
   if (!(min_rotation >= 0 && min_rotation < 1 && min_confidence >= 0 && min_confidence < 1)) return "min_rotation and min_confidence must be in [0, 1)";
   return "";
@@ -26,6 +52,46 @@ ForcepsTracker::ForcepsTracker(std::shared_ptr<const ForcepsModel> model, Forcep
     : model_(std::move(model)), options_(std::move(options)) {
   if (!model_ || !model_->forest) throw std::invalid_argument("forceps tracker: no trained model");
   if (auto e = options_.Check(); !e.empty()) throw std::invalid_argument("forceps tracker: " + e);
+}
+
+PartPoints ForcepsTracker::Refine(const cv::Mat& image, const PartPoints& parts) const {
+  return image.channels() == 3 ? RefineTips(image, parts, options_.tip_refinement) : parts;
+}
+
+// The 2D length prior cannot tell a foreshortened open jaw from clutter and favours the closed reading; the
+// 3D jaw model explains the length ratio of any open pair it fits (both jaws of the catalogue length,
+// equally opened about the shaft, at the depth of the shaft's width), so for such a pair the prior's
+// penalty is dropped. The model alone cannot tell a foreshortened jaw from a point in the middle of closed
+// jaws (a jaw foreshortened to that distance fits as well), so only tips that end in tissue, seen from the
+// closed reading's joint, are paired with the closed reading's tip. A closed previous reading says nothing
+// about where the two tips of opening jaws are, so the tips' temporal terms are left out of the comparison
+// then.
+std::optional<ForcepsTracker::OpenReading> ForcepsTracker::OpenAlternative(const ForcepsConfiguration& closed, const PartCandidates& candidates,
+                                                                           const EdgeMap& edges, double roi_side, const cv::Mat& image,
+                                                                           const std::optional<PartPoints>& previous) const {
+  if (image.channels() != 3) return std::nullopt;
+  ForcepsCrfOptions open_options = options_.crf;
+  open_options.require_open = true;
+  const bool previous_closed = previous && (previous->left - previous->right).norm() < options_.crf.min_part_distance_px;
+  double best_score = closed.log_posterior - (previous_closed ? closed.temporal_tips : 0.0);
+  std::optional<OpenReading> best;
+  const auto is_closed_tip = [&](const PartCandidate& u) { return (u.px - closed.parts.left).norm() < 1e-9; };
+  for (const auto& t : candidates.tips) {
+    if (is_closed_tip(t) || !EndsInTissue(image, closed.parts.joint, t.px, options_.colour_gate.max_red_minus_green)) continue;
+    PartCandidates pair = candidates;
+    pair.tips.clear();
+    for (const auto& u : candidates.tips)
+      if (is_closed_tip(u) || &u == &t) pair.tips.push_back(u);
+    const auto open = InferForcepsPose(pair, edges, model_->priors, roi_side, previous, open_options);
+    if (!open) continue;
+    const double score = open->log_posterior - std::log(open->relative_length) - (previous_closed ? open->temporal_tips : 0.0);
+    if (score <= best_score) continue;
+    const PartPoints parts = Refine(image, open->parts);
+    const auto fit = FitForcepsOpening(image, options_.camera, parts, options_.opening);
+    if (!fit || fit->rms_px > options_.max_opening_fit_rms_px || fit->opening_rad < options_.min_open_fit_rad) continue;
+    best = OpenReading{*open, parts}, best_score = score;
+  }
+  return best;
 }
 
 ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, const cv::Rect& roi, const std::optional<PartPoints>& previous) const {
@@ -39,9 +105,13 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
   // Edges for the connectivity: the region plus the reach of a jaw beyond it.
   const int pad = 40;
   const EdgeMap edges(grey, cv::Rect(roi.x - pad, roi.y - pad, roi.width + 2 * pad, roi.height + 2 * pad), options_.connectivity);
-  const auto best = InferForcepsPose(candidates, edges, model_->priors, std::max(roi.width, roi.height), previous, options_.crf);
+  const double roi_side = std::max(roi.width, roi.height);
+  auto best = InferForcepsPose(candidates, edges, model_->priors, roi_side, previous, options_.crf);
   if (!best) return pose;
-  pose.parts = image.channels() == 3 ? RefineTips(image, best->parts, options_.tip_refinement) : best->parts;
+  pose.parts = Refine(image, best->parts);
+  if (best->closed) {
+    if (auto open = OpenAlternative(*best, candidates, edges, roi_side, image, previous)) best = open->configuration, pose.parts = open->parts;
+  }
   const Eigen::Vector2d d = best->parts.shaft - best->parts.joint;
   pose.shaft_angle_rad = std::atan2(d.y(), d.x());
   const Eigen::Vector2d theta = PartAngles(best->parts);
@@ -81,7 +151,8 @@ ForcepsPose ForcepsTracker::track(const cv::Mat& image) {
     pose.full_frame = true;
   }
   if (pose.status == ForcepsStatus::kOk) {
-    const auto fit = FitForcepsOpening(image, options_.camera, pose.parts, options_.opening);
+    const auto previous_opening = last_ ? std::optional<double>(last_->opening_rad) : std::nullopt;
+    const auto fit = FitForcepsOpening(image, options_.camera, pose.parts, options_.opening, previous_opening);
     if (fit && fit->rms_px <= options_.max_opening_fit_rms_px) pose.opening_rad = fit->opening_rad;
     last_ = pose;
   } else {

@@ -4,6 +4,9 @@
 // likelihood or consistency is low, the region is widened to the whole frame and the frame is detected
 // again; without a credible configuration there either, the instrument is reported lost and the next frame
 // starts from the whole frame. No manual re-initialisation.
+// A closed reading (one hypothesis for both tips) is challenged by the open pairs of its tip with each tip
+// hypothesis that ends in tissue: one the 3D jaw model fits with a clear opening is scored without the 2D
+// length prior (the view explains a foreshortened jaw) and replaces the closed reading when it scores higher.
 // Thread-safety: a ForcepsTracker holds the last pose; not thread-safe, use one per video stream. The
 // model it shares is immutable.
 #pragma once
@@ -34,6 +37,9 @@ struct ForcepsTrackerOptions {
   TipRefinementOptions tip_refinement;  // used on colour frames
   // Largest rms residual, px, of the 3D jaw model fit for its opening to be trusted over the image angle.
   double max_opening_fit_rms_px = 3.0;
+  // Smallest 3D opening, rad, for an open configuration fitted by the jaw model to challenge a closed
+  // reading: the closed component of the priors ends near 0.25 rad (ForcepsPriorsOptions::closed_below_rad).
+  double min_open_fit_rad = 0.25;
   // Side of the region of interest, in longest-jaw lengths (px) of the last pose: the shaft point lies
   // 1.5 jaw lengths behind the joint and the instrument moves between frames. Never below min_roi_px.
   double roi_jaw_lengths = 5.0;
@@ -70,6 +76,14 @@ class ForcepsTracker {
 
  private:
   ForcepsPose Detect(const cv::Mat& image, const cv::Mat& grey, const cv::Rect& roi, const std::optional<PartPoints>& previous) const;
+  PartPoints Refine(const cv::Mat& image, const PartPoints& parts) const;
+  struct OpenReading {
+    ForcepsConfiguration configuration;
+    PartPoints parts;  // refined
+  };
+  // An open configuration that explains the frame better than a closed reading, judged with the 3D jaw model.
+  std::optional<OpenReading> OpenAlternative(const ForcepsConfiguration& closed, const PartCandidates& candidates, const EdgeMap& edges,
+                                             double roi_side, const cv::Mat& image, const std::optional<PartPoints>& previous) const;
   std::shared_ptr<const ForcepsModel> model_;
   ForcepsTrackerOptions options_;
   std::optional<ForcepsPose> last_;
