@@ -145,6 +145,9 @@ long long FrameNumber(const fs::path& file) {
   return std::stoll(digits);
 }
 
+// The point an annotation of the instrument's head is matched to.
+Eigen::Vector2d HeadOf(const st::vision::InstrumentTrack& t) { return t.head_px.value_or(t.tip_px); }
+
 void DrawOverlay(cv::Mat& image, const st::vision::TrackedFrame& frame, const std::vector<LapToolAnnotation>* truth) {
   auto pt = [](const Eigen::Vector2d& p) { return cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))); };
   for (const auto& inst : frame.instruments) {
@@ -153,6 +156,7 @@ void DrawOverlay(cv::Mat& image, const st::vision::TrackedFrame& frame, const st
     }
     cv::line(image, pt(inst.tip_px), pt(inst.tip_px + 120 * inst.axis.dir), cv::Scalar(0, 255, 0), 1, cv::LINE_AA);
     cv::circle(image, pt(inst.tip_px), 4, cv::Scalar(0, 255, 0), 2);
+    cv::drawMarker(image, pt(HeadOf(inst)), cv::Scalar(0, 255, 255), cv::MARKER_CROSS, 8, 1);
     cv::putText(image, std::to_string(inst.track_id), pt(inst.tip_px + Eigen::Vector2d(6, -6)), cv::FONT_HERSHEY_SIMPLEX,
                 0.4, cv::Scalar(0, 255, 0), 1);
   }
@@ -188,10 +192,9 @@ LapEvaluation EvaluateLapSequence(const fs::path& dir, const std::vector<int>& t
   std::ofstream offsets;
   if (debug) offsets.open(*debug / "offsets.txt");
   cv::setNumThreads(1);
-  // The annotations mark the instrument head (jaws and clevis), not the jaw tips.
-  st::vision::FrangiTrackerOptions options;
-  options.lines.tip_rule = st::vision::TipRule::kHeadCentre;
-  st::vision::FrangiTracker tracker(options);
+  // The annotations mark the instrument head (jaws and clevis), not the jaw tips: each is matched to the
+  // tracker's head (HeadOf).
+  st::vision::FrangiTracker tracker(st::vision::FrangiTrackerOptions{});
   std::map<long long, std::vector<LapEstimate>> estimates;
   double seconds = 0;
   for (const fs::path& file : frames) {
@@ -203,7 +206,8 @@ LapEvaluation EvaluateLapSequence(const fs::path& dir, const std::vector<int>& t
     const long long number = FrameNumber(file);
     auto& list = estimates[number];
     for (const auto& inst : result.instruments) {
-      list.push_back({inst.tip_px.x(), inst.tip_px.y(), inst.axis.dir.x(), inst.axis.dir.y()});
+      const Eigen::Vector2d head = HeadOf(inst);
+      list.push_back({head.x(), head.y(), inst.axis.dir.x(), inst.axis.dir.y()});
     }
     if (debug) {
       // Along-axis (towards the tip) and across offsets of each annotation from its nearest estimate, in
@@ -214,12 +218,12 @@ LapEvaluation EvaluateLapSequence(const fs::path& dir, const std::vector<int>& t
           const st::vision::InstrumentTrack* best = nullptr;
           double best_d = 1e300;
           for (const auto& inst : result.instruments) {
-            const double d = std::hypot(inst.tip_px.x() - a.col, inst.tip_px.y() - a.row);
+            const double d = (HeadOf(inst) - Eigen::Vector2d(a.col, a.row)).norm();
             if (d < best_d) { best_d = d; best = &inst; }
           }
           if (!best) continue;
           const double width = std::abs(best->borders[0].signed_distance(best->tip_px) - best->borders[1].signed_distance(best->tip_px));
-          const Eigen::Vector2d off = Eigen::Vector2d(a.col, a.row) - best->tip_px;
+          const Eigen::Vector2d off = Eigen::Vector2d(a.col, a.row) - HeadOf(*best);
           offsets << "offset " << number << " " << best_d << " along " << -off.dot(best->axis.dir) / width << " across "
                     << best->axis.signed_distance(Eigen::Vector2d(a.col, a.row)) / width << " width " << width << "\n";
         }

@@ -47,8 +47,8 @@ struct LapScore {
   std::vector<double> angle_errors_deg;          // per annotation, NaN for a miss
 };
 
-// Tracks DIR/frames/*.png in name order with the monocular Frangi tracker (default options, the head-centre
-// tip rule since the annotations mark the head) and scores
+// Tracks DIR/frames/*.png in name order with the monocular Frangi tracker (default options; each
+// annotation, which marks the instrument's head, is matched to the tracker's head_px, else its tip) and scores
 // them against the one *.xml of DIR. debug_dir, when given, receives overlays (estimates green,
 // annotations red), errors.csv and per-annotation offsets. fps: tracking only, decoding excluded.
 // Throws std::invalid_argument for a missing folder, no frames, not exactly one XML, an unreadable frame.

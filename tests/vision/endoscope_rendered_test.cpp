@@ -118,12 +118,19 @@ TEST_CASE("the stereo tip tracker reports both tips of one physical point", "[vi
   CHECK(Median(e.tip_mm) <= 20.0);  // this build: 17.0 mm; the issue's 1.5 mm is the hidden target below
 }
 
-// Not met by this build (see the report of issue 6): the tip stops where the black shaft ends when the
-// steel jaws fall outside the low-chroma mask, and the stereo channels then disagree on the tip.
-TEST_CASE("the Frangi tracker finds the tip of a rendered grasper in 2D and 3D", "[.][rendered-targets]") {
+// The issue's monocular 3D tolerance, met since the head search (head_search.h) follows the steel jaws at
+// full resolution.
+TEST_CASE("the Frangi tracker finds the 3D tip of a rendered grasper", "[vision][endoscope][rendered]") {
+  const Errors e = MonocularErrors();
+  CHECK(e.found >= kFrames - 1);
+  CHECK(Median(e.tip_mm) <= 3.0);
+}
+
+// Not met by this build (see the report of issue 6): in about half the frames the jaw tips run on over
+// pale highlight fringes of the tissue touching them (the 2D median is 8.8 px).
+TEST_CASE("the Frangi tracker finds the tip of a rendered grasper in 2D", "[.][rendered-targets]") {
   const Errors e = MonocularErrors();
   CHECK(Median(e.tip_px) <= 3.0);
-  CHECK(Median(e.tip_mm) <= 3.0);
 }
 
 TEST_CASE("the stereo tip tracker triangulates a rendered grasper with a 5 mm baseline", "[.][rendered-targets]") {

@@ -18,6 +18,10 @@ double AxisAngle(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return std::acos(std::clamp(std::abs(a.dot(b)), 0.0, 1.0));
 }
 
+// The point a track follows and predicts its box from: the head's centre, steadier than the jaw tips
+// (which a highlight or pale tissue may lengthen for a frame) and the point the rough fit also gives.
+Eigen::Vector2d TrackPoint(const InstrumentTrack& t) { return t.head_px.value_or(t.tip_px); }
+
 int Factor(double width, double target) { return std::max(1, static_cast<int>(std::lround(width / target))); }
 
 }  // namespace
@@ -30,6 +34,7 @@ std::string FrangiTrackerOptions::Check() const {
   if (!(frangi_width_px >= 32 && frangi_width_px <= region_width_px)) return "frangi_width_px must be in [32, region_width_px]";
   if (max_instruments < 1) return "max_instruments must be at least 1";
   if (auto e = refine.Check(); !e.empty()) return "refine: " + e;
+  if (auto e = head.Check(); !e.empty()) return "head: " + e;
   if (max_misses < 0) return "max_misses must not be negative";
   if (!(continue_confidence_fraction > 0 && continue_confidence_fraction <= 1)) return "continue_confidence_fraction must be in (0, 1]";
   if (!(max_turn_deg > 0)) return "max_turn_deg must be positive";
@@ -136,6 +141,25 @@ std::vector<ShaftFit> FrangiTracker::detect(const cv::Mat& bgr, const std::vecto
   if (options_.refine_borders) {
     for (ShaftFit& f : kept) RefineBorders(bgr, ff, options_.refine, f.track);
   }
+  if (options_.search_head) {
+    for (ShaftFit& f : kept) {
+      const ImageLine& axis = f.track.axis;
+      const Eigen::Vector2d on_axis = axis.point_px + (f.shaft_end_px - axis.point_px).dot(axis.dir) * axis.dir;
+      const double width = std::abs(f.track.borders[0].signed_distance(on_axis) - f.track.borders[1].signed_distance(on_axis));
+      auto ends = SearchHead(bgr, regions.otsu_chroma, axis, f.shaft_end_px,
+                             f.distal_px, f.run_bounded_by_box, f.tube_width_px, width, fov, options_.head);
+      if (ends) {
+        f.track.tip_px = ends->tip_px;
+        f.track.head_px = ends->head_px;
+        f.distal_px = ends->distal_px;
+        f.shaft_end_px = ends->shaft_end_px;
+      } else {
+        // No walk (its start outside the view): the rough fit's head and distal end.
+        f.track.head_px = f.track.tip_px;
+        f.track.tip_px = axis.point_px + (f.distal_px - axis.point_px).dot(axis.dir) * axis.dir;
+      }
+    }
+  }
   if (options_.camera) {
     for (ShaftFit& f : kept) AddShaftPose3d(*options_.camera, options_.shaft_radius_mm, f.track);
   }
@@ -148,7 +172,7 @@ TrackedFrame FrangiTracker::track(const cv::Mat& bgr, const cv::Mat&) {
   if (options_.predicted_boxes) {
     const cv::Rect frame(0, 0, bgr.cols, bgr.rows);
     for (const Track& t : tracks_) {
-      const Eigen::Vector2d tip = t.last.tip_px, up = t.last.axis.dir;
+      const Eigen::Vector2d tip = TrackPoint(t.last), up = t.last.axis.dir;
       double length = 0;
       while (length < bgr.cols + bgr.rows) {
         const Eigen::Vector2d q = tip + (length + 2) * up;
@@ -174,7 +198,7 @@ TrackedFrame FrangiTracker::track(const cv::Mat& bgr, const cv::Mat&) {
     for (size_t i = 0; i < fits.size(); ++i) {
       if (used[i]) continue;
       const double turn = AxisAngle(fits[i].track.axis.dir, t.last.axis.dir) * 180.0 / kPi;
-      const double jump = (fits[i].track.tip_px - t.last.tip_px).norm() / diagonal;
+      const double jump = (TrackPoint(fits[i].track) - TrackPoint(t.last)).norm() / diagonal;
       const double axis_offset = std::abs(t.last.axis.signed_distance(fits[i].track.axis.point_px)) / diagonal;
       if (turn > options_.max_turn_deg || std::min(jump, axis_offset) > options_.max_jump_fraction) continue;
       const double cost = turn / options_.max_turn_deg + axis_offset / options_.max_jump_fraction +

@@ -17,6 +17,7 @@
 #include "vision/camera/camera_model.h"
 #include "vision/endoscope/border_refine.h"
 #include "vision/endoscope/frangi.h"
+#include "vision/endoscope/head_search.h"
 #include "vision/endoscope/hough_shafts.h"
 #include "vision/endoscope/instrument_track.h"
 #include "vision/endoscope/shaft_lines.h"
@@ -25,7 +26,10 @@
 namespace st::vision {
 
 struct FrangiTrackerOptions {
+  FrangiTrackerOptions() { lines.tip_rule = TipRule::kHeadCentre; }
   ShaftRegionOptions regions;
+  // The rough fit's tip is the head's centre: the border refinement runs from it (the tube, not the
+  // jaws) and the head search refines the head and the tip from its ends.
   ShaftLineOptions lines;
   FrangiOptions frangi;  // sigma 2, beta 0.5, c = 0.5 max S: the paper's values
   // Working widths, pixels: the paper halves its 720 px video for regions and quarters it for Frangi.
@@ -44,6 +48,11 @@ struct FrangiTrackerOptions {
   // Sub-pixel borders on the full image (border_refine.h); needed for 3D, where depth follows width.
   bool refine_borders = true;
   BorderRefineOptions refine;
+  // After the refinement, the tube's end, the jaw tips and the head's centre along the refined axis at
+  // full resolution (head_search.h); tip_px becomes its tip and head_px its head. Off: the rough fit's
+  // tip by lines.tip_rule, and no head_px.
+  bool search_head = true;
+  HeadSearchOptions head;
   // Most instruments reported per frame (a laparoscopic scene rarely shows more than three).
   int max_instruments = 3;
   // Hysteresis: a candidate continuing a track (compatible with its previous pose) needs only this share

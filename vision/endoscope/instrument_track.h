@@ -29,7 +29,11 @@ struct ImageLine {
 
 struct InstrumentTrack {
   int track_id = -1;                            // stable across frames while the instrument is tracked
-  Eigen::Vector2d tip_px = Eigen::Vector2d::Zero();  // instrument head (end of the shaft), pixels
+  Eigen::Vector2d tip_px = Eigen::Vector2d::Zero();  // distal tip (where the jaws close), pixels
+  // The head's centre, between the end of the full-width tube (the clevis) and the distal tip: what
+  // annotations of an instrument's "head" mark (../shared/data/lap-tool-tracking). When a tracker does not
+  // tell the head from the tip, it is the tip.
+  std::optional<Eigen::Vector2d> head_px;
   ImageLine axis;                               // shaft axis, dir from tip towards the handle
   std::array<ImageLine, 2> borders;             // the two shaft borders (silhouette lines)
   double confidence = 0.0;                      // 0..1

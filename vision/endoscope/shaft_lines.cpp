@@ -243,6 +243,7 @@ std::optional<ShaftFit> FitShaftInBox(const cv::Mat& frangi, double s, const cv:
   // of the view lost more on the real sequence (pale tissue continuing a tool) than it won on rendered
   // frames whose region box held only the handle part of the shaft.
   const double max_u = 2.0 * (half_length + half_width);
+  bool run_ended = false;
   for (double u = 0; u <= max_u; u += step) {
     const Eigen::Vector2d q = axis.point_px + u * to_tip;
     if (!fov.contains(cv::Point(static_cast<int>(q.x()), static_cast<int>(q.y())))) break;
@@ -251,11 +252,15 @@ std::optional<ShaftFit> FitShaftInBox(const cv::Mat& frangi, double s, const cv:
       distal_u = u;
       gap = 0;
     } else if ((gap += step) > max_gap) {
+      run_ended = true;
       break;
     }
     // Instrument heads (jaws, clevis, hook) are at most max_head_ratio tube widths long: a longer run is
     // tissue or speculars touching the tool.
-    if (end_u >= 0 && u - end_u > o.max_head_ratio * tube_width) break;
+    if (end_u >= 0 && u - end_u > o.max_head_ratio * tube_width) {
+      run_ended = true;
+      break;
+    }
     // The tube ends where the tool stays narrower than it over half a width (not a single speckle).
     if (mask_width(q) < o.head_width_ratio * tube_width) {
       if (narrow_since < 0) narrow_since = u;
@@ -265,6 +270,8 @@ std::optional<ShaftFit> FitShaftInBox(const cv::Mat& frangi, double s, const cv:
     }
   }
   if (end_u < 0 || end_u > distal_u) end_u = distal_u;
+  fit.tube_width_px = tube_width;
+  fit.run_bounded_by_box = !run_ended;
   fit.distal_px = axis.point_px + distal_u * to_tip;
   fit.shaft_end_px = axis.point_px + end_u * to_tip;
   switch (o.tip_rule) {

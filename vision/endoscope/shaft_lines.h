@@ -64,6 +64,10 @@ struct ShaftLineOptions {
 struct ShaftFit {
   InstrumentTrack track;       // axis, borders, tip, confidence (no id, no 3D)
   double width_px = 0;         // distance between the borders at the box centre
+  double tube_width_px = 0;    // the tube's low-chroma width (median over the handle half of the box)
+  // The distal run stopped at the bound of the box or the view, not at the tool's end: a box holding
+  // only the handle part of a shaft, so E and T are only lower bounds.
+  bool run_bounded_by_box = false;
   Eigen::Vector2d frangi_tip_px = Eigen::Vector2d::Zero();  // the paper's tip
   Eigen::Vector2d distal_px = Eigen::Vector2d::Zero();      // T, the end of the low-chroma run
   Eigen::Vector2d shaft_end_px = Eigen::Vector2d::Zero();   // E, the end of the full-width tube
