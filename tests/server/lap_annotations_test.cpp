@@ -58,16 +58,17 @@ TEST_CASE("the lap-tracking score matches each annotation to the nearest head an
   CHECK(std::isinf(s.errors_px[2]));
 }
 
-// Figures this build reaches on the real sequence (see the report of issue 6; 84.4 % within 20 px, 94.6 %
-// within 40 px, angle median 2.56 deg): a regression floor below the issue's distance targets, which the
-// test tagged [lap-targets] asserts and this build does not yet meet, and the angle target, which it meets.
+// Figures this build reaches on the real sequence (see the report of issue 6; 85.2 % within 20 px, 94.2 %
+// within 40 px, angle median 2.50 deg): the issue's 20 px target and angle target, which it meets, and a
+// regression floor below the 40 px target, which the test tagged [lap-targets] asserts and this build
+// does not yet meet.
 TEST_CASE("the Frangi tracker on the real laparoscopic sequence keeps its measured accuracy", "[server][lap][data]") {
   const auto dir = st::testing::shared_data() / "lap-tool-tracking";
   ST_SKIP_WITHOUT(dir / "train.xml");
   const LapEvaluation e = EvaluateLapSequence(dir, {20, 40});
   CHECK(e.score.frames == 150);
   CHECK(e.score.annotations == 257);
-  CHECK(e.score.within_px[0].second >= 0.84);
+  CHECK(e.score.within_px[0].second >= 0.85);  // the issue's target
   CHECK(e.score.within_px[1].second >= 0.94);
   // The issue's angle target, met.
   CHECK(e.score.angle_median_deg <= 3.0);

@@ -100,10 +100,14 @@ Errors StereoErrors() {
 
 }  // namespace
 
-TEST_CASE("the Frangi tracker finds the axis of a rendered grasper", "[vision][endoscope][rendered]") {
+// All the issue's monocular tolerances on rendered scenes; the tip ones met since the head search
+// (head_search.h) follows the steel jaws at full resolution and keeps the tissue's highlights apart.
+TEST_CASE("the Frangi tracker finds the axis and the 2D and 3D tip of a rendered grasper", "[vision][endoscope][rendered]") {
   const Errors e = MonocularErrors();
   CHECK(e.found >= kFrames - 1);
   CHECK(Median(e.angle_deg) <= 0.5);
+  CHECK(Median(e.tip_px) <= 3.0);
+  CHECK(Median(e.tip_mm) <= 3.0);
 }
 
 // Each channel finds its own tip, and they may sit at different places along the shaft; triangulating
@@ -116,21 +120,6 @@ TEST_CASE("the stereo tip tracker reports both tips of one physical point", "[vi
   REQUIRE(!e.row_diff_px.empty());
   CHECK(*std::max_element(e.row_diff_px.begin(), e.row_diff_px.end()) <= 0.5);
   CHECK(Median(e.tip_mm) <= 20.0);  // this build: 17.0 mm; the issue's 1.5 mm is the hidden target below
-}
-
-// The issue's monocular 3D tolerance, met since the head search (head_search.h) follows the steel jaws at
-// full resolution.
-TEST_CASE("the Frangi tracker finds the 3D tip of a rendered grasper", "[vision][endoscope][rendered]") {
-  const Errors e = MonocularErrors();
-  CHECK(e.found >= kFrames - 1);
-  CHECK(Median(e.tip_mm) <= 3.0);
-}
-
-// Not met by this build (see the report of issue 6): in about half the frames the jaw tips run on over
-// pale highlight fringes of the tissue touching them (the 2D median is 8.8 px).
-TEST_CASE("the Frangi tracker finds the tip of a rendered grasper in 2D", "[.][rendered-targets]") {
-  const Errors e = MonocularErrors();
-  CHECK(Median(e.tip_px) <= 3.0);
 }
 
 TEST_CASE("the stereo tip tracker triangulates a rendered grasper with a 5 mm baseline", "[.][rendered-targets]") {

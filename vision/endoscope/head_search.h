@@ -43,8 +43,11 @@ struct HeadSearchOptions {
   double max_gap_ratio = 0.5;
   // Longest head beyond the tube, in tube widths (as ShaftLineOptions::max_head_ratio).
   double max_head_ratio = 4.0;
-  // A pixel whose three channels are all at least this level (0..255) is a clipped highlight.
-  double clipped_level = 230.0;
+  // A pixel whose three channels are all at least this level (0..255) is a highlight or its blurred
+  // fringe: white, which no tissue is (its red channel leads by far) and which steel reaches only where
+  // it shines. 200, not the sensor's clipping level: the low-chroma fringe of a wet highlight on tissue
+  // otherwise counts as tool and carries the tip over a highlight touching the jaws.
+  double clipped_level = 200.0;
   // The walk starts this many tube widths before the rough fit's end of the tube, towards the handle, so
   // that a rough end found too far (over a highlight) is walked again from the tube.
   double back_off_ratio = 1.5;
