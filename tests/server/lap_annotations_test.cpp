@@ -58,26 +58,15 @@ TEST_CASE("the lap-tracking score matches each annotation to the nearest head an
   CHECK(std::isinf(s.errors_px[2]));
 }
 
-// Figures this build reaches on the real sequence (see the report of issue 6; 85.2 % within 20 px, 94.2 %
-// within 40 px, angle median 2.50 deg): the issue's 20 px target and angle target, which it meets, and a
-// regression floor below the 40 px target, which the test tagged [lap-targets] asserts and this build
-// does not yet meet.
-TEST_CASE("the Frangi tracker on the real laparoscopic sequence keeps its measured accuracy", "[server][lap][data]") {
+// The issue's targets on the real sequence: 85 % within 20 px, 95 % within 40 px, angle median 3 deg.
+// This build (see the report of issue 6): 85.6 %, 95.7 %, 2.54 deg.
+TEST_CASE("the Frangi tracker on the real laparoscopic sequence meets the issue's targets", "[server][lap][data]") {
   const auto dir = st::testing::shared_data() / "lap-tool-tracking";
   ST_SKIP_WITHOUT(dir / "train.xml");
   const LapEvaluation e = EvaluateLapSequence(dir, {20, 40});
   CHECK(e.score.frames == 150);
   CHECK(e.score.annotations == 257);
-  CHECK(e.score.within_px[0].second >= 0.85);  // the issue's target
-  CHECK(e.score.within_px[1].second >= 0.94);
-  // The issue's angle target, met.
-  CHECK(e.score.angle_median_deg <= 3.0);
-}
-
-TEST_CASE("the Frangi tracker on the real laparoscopic sequence meets the issue's targets", "[.][lap-targets]") {
-  const auto dir = st::testing::shared_data() / "lap-tool-tracking";
-  ST_SKIP_WITHOUT(dir / "train.xml");
-  const LapEvaluation e = EvaluateLapSequence(dir, {20, 40});
   CHECK(e.score.within_px[0].second >= 0.85);
   CHECK(e.score.within_px[1].second >= 0.95);
+  CHECK(e.score.angle_median_deg <= 3.0);
 }

@@ -53,8 +53,11 @@ struct ShaftLineOptions {
   double widen_factor = 1.6;
   // Half-width of the band around a Hough line whose pixels refine it, in Frangi-image pixels.
   double refine_band_px = 1.5;
-  // Smallest share of a border's length with Frangi support for the border to count.
-  double min_border_support = 0.3;
+  // Smallest share of a border's length with Frangi support for the border to count. 0.2: a dark shaft
+  // against tissue of nearly its own low chroma (a teal clip applier on purple tissue) keeps Frangi
+  // support on only a quarter of its borders; clutter is rejected by the confidence (support x region
+  // contrast) rather than by support alone. 0.3 lost that applier in 12 frames of the real sequence.
+  double min_border_support = 0.2;
   // Confidence = mean border support x region contrast (the low-chroma fill between the borders less
   // the emptier of the two bands outside them); fits under this are rejected as text, speculars or folds.
   double min_confidence = 0.2;
