@@ -53,17 +53,23 @@ std::optional<HeadEnds> SearchHead(const cv::Mat& bgr, double max_chroma, const 
   const double u_max = back + (o.max_head_ratio + o.max_gap_ratio + 1.0) * w;
   const double u1 = std::min(u_max, rough_u + o.max_gap_ratio * tube_width_px);
   const double u_window = rough_run_bounded ? std::max(u1, 2.0 * u_max) : u1;
-  std::vector<cv::Point> corners;
-  for (double uu : {0.0, u_window}) {
-    for (double v : {-0.8 * w, 0.8 * w}) {
-      const Eigen::Vector2d p = start + uu * to_tip + v * across;
-      corners.emplace_back(static_cast<int>(std::floor(p.x())), static_cast<int>(std::floor(p.y())));
-    }
-  }
-  const cv::Rect window = (cv::boundingRect(corners) + cv::Size(2, 2)) & view;
-  if (window.width < 2 || window.height < 2) return std::nullopt;
+  // The window of the walk up to u_end, converted to Lab once; grown only when a bounded run goes on (the
+  // Lab conversion of a window is most of the search's cost).
+  cv::Rect window;
   cv::Mat lab;
-  cv::cvtColor(bgr(window), lab, cv::COLOR_BGR2Lab);
+  auto prepare = [&](double u_end) {
+    std::vector<cv::Point> corners;
+    for (double uu : {0.0, u_end}) {
+      for (double v : {-0.8 * w, 0.8 * w}) {
+        const Eigen::Vector2d p = start + uu * to_tip + v * across;
+        corners.emplace_back(static_cast<int>(std::floor(p.x())), static_cast<int>(std::floor(p.y())));
+      }
+    }
+    window = (cv::boundingRect(corners) + cv::Size(2, 2)) & view;
+    if (window.width >= 2 && window.height >= 2) cv::cvtColor(bgr(window), lab, cv::COLOR_BGR2Lab);
+  };
+  prepare(u1 + 1.0);
+  if (window.width < 2 || window.height < 2) return std::nullopt;
   const float c2 = static_cast<float>(max_chroma * max_chroma);
   // 0 tissue or outside, 1 tool, 2 clipped.
   auto classify = [&](const Eigen::Vector2d& p) {
@@ -89,6 +95,7 @@ std::optional<HeadEnds> SearchHead(const cv::Mat& bgr, double max_chroma, const 
     if (u > u1 && !extended) {
       if (!(rough_run_bounded && end_u < 0 && narrow_since < 0)) break;
       extended = true;
+      prepare(u_window);
     }
     const Eigen::Vector2d q = start + u * to_tip;
     if (!inside(q)) break;
