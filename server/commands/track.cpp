@@ -27,7 +27,9 @@ namespace fs = std::filesystem;
 constexpr const char* kEndoColumns =
     "frame,t_s,track_id,tip_x_px,tip_y_px,axis_dx,axis_dy,"
     "border0_x_px,border0_y_px,border0_dx,border0_dy,border1_x_px,border1_y_px,border1_dx,border1_dy,confidence,"
-    "tip_x_mm,tip_y_mm,tip_z_mm,axis_dx_cam,axis_dy_cam,axis_dz_cam,right_tip_x_px,right_tip_y_px";
+    "tip_x_mm,tip_y_mm,tip_z_mm,axis_dx_cam,axis_dy_cam,axis_dz_cam,right_tip_x_px,right_tip_y_px,head_x_px,head_y_px";
+// Fields after t_s, all empty on a row for a frame without instruments.
+constexpr int kEndoFieldsAfterTime = 24;
 
 std::string Num(double v, int precision) {
   std::ostringstream s;
@@ -38,7 +40,7 @@ std::string Num(double v, int precision) {
 void WriteRow(std::ostream& out, long long frame, double t_s, const st::vision::InstrumentTrack* t) {
   out << frame << "," << Num(t_s, 4) << ",";
   if (!t) {
-    out << std::string(22, ',') << "\n";
+    out << std::string(kEndoFieldsAfterTime - 1, ',') << "\n";
     return;
   }
   out << t->track_id << "," << Num(t->tip_px.x(), 2) << "," << Num(t->tip_px.y(), 2) << "," << Num(t->axis.dir.x(), 5) << ","
@@ -60,6 +62,11 @@ void WriteRow(std::ostream& out, long long frame, double t_s, const st::vision::
   }
   if (t->right_tip_px) {
     out << "," << Num(t->right_tip_px->x(), 2) << "," << Num(t->right_tip_px->y(), 2);
+  } else {
+    out << ",,";
+  }
+  if (t->head_px) {  // the instrument's head (the clevis behind the jaws), which the tip is ahead of
+    out << "," << Num(t->head_px->x(), 2) << "," << Num(t->head_px->y(), 2);
   } else {
     out << ",,";
   }
