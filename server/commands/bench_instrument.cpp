@@ -76,7 +76,7 @@ int BenchInstrument(const std::vector<std::string>& argv) {
   int read = 0, posed = 0;
   for (size_t i = 0; i < images.size(); ++i) {
     double a = st::vision::ThreadCpuMs();
-    posed += pose_only.Track(images[i], t_us[i]).pose.valid();
+    posed += pose_only.Track(images[i], t_us[i]).pose.settled();
     trocar_ms.push_back(st::vision::ThreadCpuMs() - a);
     a = st::vision::ThreadCpuMs();
     const auto tracked = pose_and_disc.Track(images[i], t_us[i]);
@@ -85,7 +85,7 @@ int BenchInstrument(const std::vector<std::string>& argv) {
     const double b = st::vision::ThreadCpuMs();
     disc_ms.push_back(b - mid);
     total_ms.push_back(b - a);
-    read += obs.present && tracked.pose.valid();
+    read += obs.present && tracked.pose.settled();
   }
   const double total = st::analytics::Median(total_ms), baseline = st::analytics::Median(trocar_ms);
   nlohmann::json out = {{"frames", frames},

@@ -26,7 +26,7 @@ struct Accumulator {
     ++figures.frames;
     figures.full_detections += tracked.full_detection;
     ms.push_back(ms_taken);
-    if (!tracked.pose.valid()) return;
+    if (!tracked.pose.settled()) return;  // an unsettled ambiguity is no measurement
     ++figures.valid;
     rot.push_back(vision::RotationErrorRad(tracked.pose.room_from_camera, truth) * 180.0 / M_PI);
     pos.push_back(vision::TranslationErrorMm(tracked.pose.room_from_camera, truth));

@@ -80,7 +80,7 @@ class PoseSource {
       return;
     }
     const vision::TrackedFrame tracked = tracker_->Track(image, t_us);
-    row.valid = tracked.pose.valid();
+    row.valid = tracked.pose.settled();
     row.room_from_camera = tracked.pose.room_from_camera;
     row.rms_px = tracked.pose.rms_px;
     row.points = tracked.pose.points;

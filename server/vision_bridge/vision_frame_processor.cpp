@@ -39,7 +39,7 @@ ingest::FrameOutput VisionFrameProcessor::process(const ingest::Frame& frame) {
   last_t_us_ = frame.t_us;
   const vision::TrackedFrame tracked = tracker_.Track(frame.image, frame.t_us);
   std::optional<Eigen::Isometry3d> room_from_camera;
-  if (tracked.pose.valid()) {
+  if (tracked.pose.settled()) {
     out.pose = ToStoredPose(tracked.pose);
     room_from_camera = tracked.pose.room_from_camera;
   }

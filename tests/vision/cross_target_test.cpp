@@ -61,7 +61,7 @@ TEST_CASE("tracking mode meets the trocar issue's accuracy under standard condit
       pose.translation() += Eigen::Vector3d(30 * std::sin(0.7 * s), 20 * std::cos(1.1 * s), 0);
       const TrocarFrame frame = ceiling.renderer->Render(StandardFrameSpec(pose, rng));
       const TrackedFrame tracked = tracker.Track(frame.image, static_cast<std::int64_t>(f * 1e6 / 30));
-      if (!tracked.pose.valid()) continue;
+      if (!tracked.pose.settled()) continue;
       ++valid;
       rot_deg.push_back(RotationErrorRad(tracked.pose.room_from_camera, frame.room_from_camera) * 180 / M_PI);
       pos_mm.push_back(TranslationErrorMm(tracked.pose.room_from_camera, frame.room_from_camera));
@@ -100,7 +100,7 @@ TEST_CASE("tracking with only two crosses visible meets the obstruction requirem
       for (const auto& p : whole[static_cast<std::size_t>(k)]->points_px) keep[static_cast<std::size_t>(k)].emplace_back(static_cast<int>(p.x()), static_cast<int>(p.y()));
     ObstructAllBut(frame.image, keep, rng);
     const TrackedFrame tracked = tracker.Track(frame.image, static_cast<std::int64_t>(f * 1e6 / 30));
-    if (!tracked.pose.valid()) continue;
+    if (!tracked.pose.settled()) continue;
     ++valid;
     rot_deg.push_back(RotationErrorRad(tracked.pose.room_from_camera, frame.room_from_camera) * 180 / M_PI);
   }
@@ -128,7 +128,7 @@ TEST_CASE("after a long frame gap tracking mode gives way to a full detection", 
       gaps_with_full_detection += tracked.full_detection;
     }
     last_f = f;
-    if (tracked.pose.valid()) pos_mm.push_back(TranslationErrorMm(tracked.pose.room_from_camera, frame.room_from_camera));
+    if (tracked.pose.settled()) pos_mm.push_back(TranslationErrorMm(tracked.pose.room_from_camera, frame.room_from_camera));
   }
   INFO(gaps_with_full_detection << "/" << gaps << " gaps searched the whole image; position max " << Percentile(pos_mm, 100) << " mm");
   CHECK(gaps > 3);

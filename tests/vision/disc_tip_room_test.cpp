@@ -40,7 +40,7 @@ TEST_CASE("tip in the room end to end under standard conditions", "[disc][room]"
       ++frames;
       const vision::TrackedFrame pose = tracker.Track(frame.image, static_cast<std::int64_t>(sample.t_s * 1e6));
       const vision::DiscObservation obs = disc.Read(frame.image);
-      if (!pose.pose.valid() || !obs.present || frame.instrument.rim_visible_fraction < 0.7) continue;
+      if (!pose.pose.settled() || !obs.present || frame.instrument.rim_visible_fraction < 0.7) continue;
       ++tracked;
       const Eigen::Vector3d tip = vision::TipInRoom(pose.pose.room_from_camera, trocar_from_camera, obs.tip_in_trocar);
       tip_err.push_back((tip - frame.instrument.tip_in_room).norm());

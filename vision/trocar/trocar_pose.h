@@ -27,7 +27,11 @@ struct TrocarPose {
   int points = 0;       // feature points used
   int inliers = 0;      // points within the robust loss's core
   std::optional<Eigen::Isometry3d> alternative;  // the other flat-target solution, when it was close
+  // A pose was found: one well determined, or one of two that fit nearly as well.
   bool valid() const { return status != PoseStatus::kLost; }
+  // One well-determined pose: what a consumer may take as a measurement. An unsettled ambiguity (one
+  // small cross without a prior, say) can be tens of degrees off, so it must not reach the room.
+  bool settled() const { return status == PoseStatus::kOk; }
 };
 
 }  // namespace st::vision

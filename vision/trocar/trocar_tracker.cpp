@@ -147,14 +147,15 @@ TrackedFrame TrocarTracker::Track(const cv::Mat& image, std::int64_t t_us) {
     points = target_.Detect(image, camera_, &predicted->room_from_camera);
     out.pose = Solve(points, predicted);
   }
-  if (!out.pose.valid()) {
-    // A loss, an uncertain prediction, or tracking mode found too little: search the whole image. The
+  if (!out.pose.settled()) {
+    // A loss, an ambiguity, an uncertain prediction, or tracking mode found too little: search the whole image. The
     // prior stays (it is soft) unless the last frames were lost too.
     out.full_detection = true;
     points = target_.Detect(image, camera_, nullptr);
     out.pose = Solve(points, predicted);
   }
-  if (out.pose.valid() && predicted) {
+  // Only a settled pose moves the filter: an unsettled ambiguity could start it on the wrong solution.
+  if (out.pose.settled() && predicted) {
     const Eigen::Matrix<double, 6, 6> P_pp = predicted->covariance.topLeftCorner<6, 6>();
     Eigen::Matrix<double, 6, 1> innovation;
     innovation << Log(out.pose.room_from_camera.linear() * predicted->room_from_camera.linear().transpose()),
@@ -163,7 +164,7 @@ TrackedFrame TrocarTracker::Track(const cv::Mat& image, std::int64_t t_us) {
     if (innovation.dot(P_pp_ldlt.solve(innovation)) > options_.gate_chi2) {
       // Not the motion the filter expected (a bump, a misread frame before): the data alone decide.
       out.pose = Solve(points, std::nullopt);
-      if (out.pose.valid()) Restart(out.pose);
+      if (out.pose.settled()) Restart(out.pose);
     } else {
       const Eigen::Matrix<double, 12, 6> G = P_pp_ldlt.solve(predicted->covariance.leftCols<6>().transpose()).transpose();
       State s = *predicted;
@@ -174,10 +175,10 @@ TrackedFrame TrocarTracker::Track(const cv::Mat& image, std::int64_t t_us) {
       s.covariance = 0.5 * (s.covariance + s.covariance.transpose()).eval();
       state_ = s;
     }
-  } else if (out.pose.valid()) {
+  } else if (out.pose.settled()) {
     Restart(out.pose);
   }
-  if (out.pose.valid()) {
+  if (out.pose.settled()) {
     frames_since_loss_ = std::min(frames_since_loss_ + 1, 1 << 20);
     state_t_us_ = t_us;
   } else {

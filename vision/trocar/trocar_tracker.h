@@ -68,6 +68,8 @@ class TrocarTracker {
   TrocarTracker(const CeilingTarget& target, PinholeCamera camera, TrocarTrackerOptions options = {});
   // One frame at time t_us (strictly increasing per stream; a repeated or earlier time resets the motion
   // model). Never throws for image content; a frame of the wrong size throws std::invalid_argument.
+  // A pose that stays ambiguous (pose.settled() false) is reported with its alternative but neither
+  // starts nor moves the motion model.
   TrackedFrame Track(const cv::Mat& image, std::int64_t t_us);
   void Reset();
 
