@@ -18,6 +18,7 @@
 #include "server/io/frame_source.h"
 #include "server/track/trocar_tracking.h"
 #include "vision/endoscope/frangi_tracker.h"
+#include "vision/endoscope/insertion_points.h"
 #include "vision/endoscope/stereo_tip_tracker.h"
 
 namespace {
@@ -27,9 +28,9 @@ namespace fs = std::filesystem;
 constexpr const char* kEndoColumns =
     "frame,t_s,track_id,tip_x_px,tip_y_px,axis_dx,axis_dy,"
     "border0_x_px,border0_y_px,border0_dx,border0_dy,border1_x_px,border1_y_px,border1_dx,border1_dy,confidence,"
-    "tip_x_mm,tip_y_mm,tip_z_mm,axis_dx_cam,axis_dy_cam,axis_dz_cam,right_tip_x_px,right_tip_y_px,head_x_px,head_y_px";
+    "tip_x_mm,tip_y_mm,tip_z_mm,axis_dx_cam,axis_dy_cam,axis_dz_cam,right_tip_x_px,right_tip_y_px,head_x_px,head_y_px,insertion_id";
 // Fields after t_s, all empty on a row for a frame without instruments.
-constexpr int kEndoFieldsAfterTime = 24;
+constexpr int kEndoFieldsAfterTime = 25;
 
 std::string Num(double v, int precision) {
   std::ostringstream s;
@@ -37,7 +38,8 @@ std::string Num(double v, int precision) {
   return s.str();
 }
 
-void WriteRow(std::ostream& out, long long frame, double t_s, const st::vision::InstrumentTrack* t) {
+// insertion_id: the instrument's insertion point (vision/endoscope/insertion_points.h), -1 while undetermined.
+void WriteRow(std::ostream& out, long long frame, double t_s, const st::vision::InstrumentTrack* t, int insertion_id = -1) {
   out << frame << "," << Num(t_s, 4) << ",";
   if (!t) {
     out << std::string(kEndoFieldsAfterTime - 1, ',') << "\n";
@@ -70,7 +72,7 @@ void WriteRow(std::ostream& out, long long frame, double t_s, const st::vision::
   } else {
     out << ",,";
   }
-  out << "\n";
+  out << "," << insertion_id << "\n";
 }
 
 int TrackEndoscope(const st::cli::Args& args) {
@@ -99,6 +101,8 @@ int TrackEndoscope(const st::cli::Args& args) {
   std::ofstream out(tmp);
   if (!out) throw std::invalid_argument("cannot write " + tmp.string());
   out << kEndoColumns << "\n";
+  // Instruments told apart by their ports, in the camera frame: the laparoscope is taken to be held still.
+  st::vision::InsertionPoints insertions;
   long long frame = 0;
   for (; auto next = source->Next(); ++frame) {
     const cv::Mat& image = next->image;
@@ -119,7 +123,13 @@ int TrackEndoscope(const st::cli::Args& args) {
     const st::vision::TrackedFrame result = tracker->track(left, right);
     const double t_s = frame / fps;
     if (result.instruments.empty()) WriteRow(out, frame, t_s, nullptr);
-    for (const auto& inst : result.instruments) WriteRow(out, frame, t_s, &inst);
+    for (const auto& inst : result.instruments) {
+      int insertion_id = -1;
+      if (inst.axis_point_in_camera_mm && inst.axis_dir_in_camera && inst.axis_dir_in_camera->norm() > 0 &&
+          inst.axis_dir_in_camera->allFinite() && inst.axis_point_in_camera_mm->allFinite())
+        insertion_id = insertions.Assign(inst.track_id, st::vision::Line3d{*inst.axis_point_in_camera_mm, *inst.axis_dir_in_camera});
+      WriteRow(out, frame, t_s, &inst, insertion_id);
+    }
   }
   out.close();
   if (!out) throw std::runtime_error("failed writing " + tmp.string());

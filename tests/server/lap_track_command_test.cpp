@@ -45,6 +45,7 @@ TEST_CASE("track --endoscope writes the endo CSV of drawn frames", "[server][lap
   std::string header, line;
   std::getline(in, header);
   CHECK(header.rfind("frame,t_s,track_id,tip_x_px,tip_y_px", 0) == 0);
+  CHECK(header.find(",head_x_px,head_y_px,insertion_id") != std::string::npos);
   int rows = 0, empty_rows = 0;
   const auto commas = [](const std::string& text) { return std::count(text.begin(), text.end(), ','); };
   while (std::getline(in, line)) {
