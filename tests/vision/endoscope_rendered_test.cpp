@@ -104,10 +104,14 @@ Errors StereoErrors() {
 
 }  // namespace
 
-TEST_CASE("the Frangi tracker finds the axis of a rendered grasper", "[vision][endoscope][rendered]") {
+// All the issue's monocular tolerances on rendered scenes; the tip ones met since the head search
+// (head_search.h) follows the steel jaws at full resolution and keeps the tissue's highlights apart.
+TEST_CASE("the Frangi tracker finds the axis and the 2D and 3D tip of a rendered grasper", "[vision][endoscope][rendered]") {
   const Errors e = MonocularErrors();
   CHECK(e.found >= kFrames - 1);
   CHECK(Median(e.angle_deg) <= 0.5);
+  CHECK(Median(e.tip_px) <= 3.0);
+  CHECK(Median(e.tip_mm) <= 3.0);
 }
 
 // Each channel finds its own tip, and they may sit at different places along the shaft; triangulating
@@ -119,14 +123,6 @@ TEST_CASE("the stereo tip tracker reports both tips of one physical point", "[vi
   CHECK(e.found >= kFrames - 2);
   REQUIRE(!e.row_diff_px.empty());
   CHECK(*std::max_element(e.row_diff_px.begin(), e.row_diff_px.end()) <= 0.5);
-}
-
-// Not met by this build (see the report of issue 6): the tip stops where the black shaft ends when the
-// steel jaws fall outside the low-chroma mask, and the stereo channels then disagree on the tip.
-TEST_CASE("the Frangi tracker finds the tip of a rendered grasper in 2D and 3D", "[.][rendered-targets]") {
-  const Errors e = MonocularErrors();
-  CHECK(Median(e.tip_px) <= 3.0);
-  CHECK(Median(e.tip_mm) <= 3.0);
 }
 
 // The tip at the end of the jaws (stereo_head_end.h) and its depth by matching the head along the
