@@ -82,7 +82,8 @@ TEST_CASE("the previous opening chooses between equally good 3D jaw fits, never 
   const PinholeCamera camera = ForcepsCamera();
   const LaparoscopeRenderer renderer(camera, ForcepsTissue(6));
   std::mt19937_64 rng(23);
-  const ForcepsOpeningOptions options;
+  ForcepsOpeningOptions options;
+  options.equal_fit_rms_px = 0.2;  // the choice by continuity, off by default (forceps_opening.h says why)
   std::vector<double> free_errors, continued_errors;
   for (int k = 0; k < 20; ++k) {
     const LaparoscopeFrameSpec spec = RandomForcepsFrame(rng, camera);

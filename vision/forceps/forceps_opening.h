@@ -34,7 +34,10 @@ struct ForcepsOpeningOptions {
   // Fits from different starts whose rms residuals differ by less than this, px, explain the parts equally
   // well (the mirror solutions of a foreshortened view: jaws tilted towards or away from the camera); among
   // them the opening nearest the previous frame's is taken, as the jaws move little between frames.
-  double equal_fit_rms_px = 0.2;
+  // Off (0) by default: at 0.2 px it helped `eval forceps --seed 3` (opening median 7.85 -> 4.92 deg) but
+  // locked onto the wrong mirror on the test sequences (2.2 -> 6.0 deg), since one wrong frame then
+  // carries itself forward.
+  double equal_fit_rms_px = 0.0;
   std::string Check() const;
 };
 
