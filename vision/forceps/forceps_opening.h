@@ -2,14 +2,23 @@
 // instrument model of the renderer and the catalogue (jaw length L, shaft radius r, see forceps_truth.h) is
 // fitted to the detected parts by Levenberg-Marquardt over x = (joint J in the camera, axis a as two
 // angles, roll, opening t):
-//   r_C = pi(J) - C,  r_k = pi(J + L u_k(a, roll, t)) - T_k  (k = both tips),
+//   r_C = pi(J) - C,  r_k = pi(J + L u_k(a, roll, t)) - T_k  (k = both tips),          [parts, px]
+//   r_e = w_e * distance of edge point e of the shaft's silhouette from the image line of the plane through
+//         the camera centre tangent to the cylinder (J, a, r) on e's side                  [edges, px]
+//   r_t = k t  (a weak prior towards closed jaws that decides the edge-on case).
+// The edges (shaft_axis.h) fix the axis line, including its tilt towards or away from the camera, by
+// perspective; the tips then have roll and opening left, 2 parameters for 4 coordinates, so the parts'
+// residual tests whether two tip positions are a forceps at all (a point in the middle of closed jaws is
+// not the tip of a jaw of length L at the shaft's depth). The edge weight w_e (their localisation is a
+// fraction of a pixel, the parts' a few pixels) keeps wrong tips from bending the axis.
+// Without enough edge points (shaft leaving the image, occluded) the single width w measured behind the
+// joint stands in for them, as before:
 //   r_S = distance of S from the image line of the axis,
-//   r_w = |pi(P + r n) - pi(P - r n)| - w   (w: the shaft's image width measured at image point Q behind
-//                            the joint; P the axis point projecting nearest Q, n the unit normal of the
-//                            axis and the ray to P: the silhouette; a monocular image needs it for scale),
-//   r_t = k t  (a weak prior towards closed jaws that decides the edge-on case),
-// from several starts (axis towards / away from the camera, four rolls); the fit of least cost wins. With
-// the jaws' plane seen edge-on the opening is unobservable and the fit says so through its cost.
+//   r_w = |pi(P + r n) - pi(P - r n)| - w   (P the axis point projecting nearest the width's image point,
+//                                            n the unit normal of the axis and the ray to P),
+// which leaves the elevation free (elevation, roll and opening then explain nearly any two tips).
+// From several starts (rolls; without edges also the axis towards / away from the camera); the fit of least
+// cost wins. With the jaws' plane seen edge-on the opening is unobservable and the fit says so through its cost.
 // Thread-safety: free functions; safe from any thread.
 #pragma once
 #include <optional>
@@ -19,14 +28,16 @@
 
 #include "vision/camera/camera_model.h"
 #include "vision/forceps/forceps_priors.h"
+#include "vision/forceps/shaft_axis.h"
 
 namespace st::vision {
 
 struct ForcepsOpeningOptions {
   double jaw_length_mm = 12.0;     // from the instrument catalogue
-  double shaft_radius_mm = 2.5;
-  // Half-length of the profile across the shaft scanned for its edges, px: a 5 mm shaft at 40 mm is 57 px.
-  double max_half_width_px = 45.0;
+  ShaftAxisOptions shaft;          // the shaft's radius and the search for its edges
+  // Weight of an edge residual against a part's: the edges are sub-pixel steps, the parts' hypotheses are
+  // placed to a few px.
+  double edge_weight = 4.0;
   int iterations = 12;
   // Weak pull towards closed jaws, px of residual per rad of opening: when the jaws' plane is seen edge-on
   // both tips project to one point whatever the opening, and closed is then the likelier reading.
@@ -43,8 +54,12 @@ struct ForcepsOpeningOptions {
 
 struct ForcepsOpening {
   double opening_rad = 0.0;
-  double rms_px = 0.0;             // residual of the fit
+  double rms_px = 0.0;             // rms residual of the parts (joint, both tips), px
+  double edge_rms_px = 0.0;        // rms distance of the shaft's edge points from the fitted silhouette, px
+  bool axis_from_edges = false;    // the axis' tilt came from the shaft's edges (else from one width)
   double shaft_width_px = 0.0;     // measured
+  double roll_rad = 0.0;
+  Eigen::Vector2d tip_px[2] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};  // the model's tips (k = -1, +1)
   Eigen::Vector3d joint_in_camera = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis_in_camera = Eigen::Vector3d::UnitZ();
 };
