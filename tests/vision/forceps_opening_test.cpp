@@ -12,6 +12,7 @@
 
 #include "vision/forceps/forceps_opening.h"
 #include "vision/forceps/forceps_scenes.h"
+#include "vision/forceps/jaw_mirror.h"
 
 using namespace st::vision;
 
@@ -101,4 +102,37 @@ TEST_CASE("forceps 3D jaw model tells a forceps' true tips from a closed reading
   REQUIRE(closed_views >= 5);
   CHECK(open_told >= 0.8 * open_views);
   CHECK(closed_told >= 0.8 * closed_views);
+}
+
+// The tracker judges its readings with the axis measured once per frame (FitJawModelOnAxis) and proposes
+// the other jaw's tip from one (MirrorTipPx): on exact parts, one of the two mirror predictions lands on
+// the true other tip, and the on-axis fit tells the closed readings of open jaws as the full fit does.
+TEST_CASE("forceps jaw mirror predicts the other tip, and the on-axis fit judges readings", "[vision][forceps]") {
+  const PinholeCamera camera = ForcepsCamera();
+  std::vector<double> mirror_px;
+  int open_views = 0, told = 0;
+  for (const auto& s : Frames(9, 47, 40)) {
+    const PartPoints truth = TruthParts(s.truth);
+    const auto axis = MeasureShaftAxis(s.frame.image, camera, truth);
+    if (!axis || s.truth.opening_rad < 0.3) continue;
+    const Eigen::Vector3d a = (s.truth.shaft_point_in_camera - s.truth.joint_in_camera).normalized();
+    double nearest = 1e9;
+    for (const auto& p : MirrorTipPx(camera, s.truth.joint_in_camera, a, s.truth.jaw_length_mm, truth.left, 1.2))
+      nearest = std::min(nearest, (p - truth.right).norm());
+    mirror_px.push_back(nearest);
+    const auto fit = FitJawModelOnAxis(camera, *axis, truth);
+    PartPoints closed = truth;
+    closed.right = closed.left = (truth.left - truth.joint).norm() >= (truth.right - truth.joint).norm() ? truth.left : truth.right;
+    const auto closed_fit = FitJawModelOnAxis(camera, *axis, closed);
+    REQUIRE(fit);
+    if ((truth.left - truth.right).norm() > 15.0) {
+      ++open_views;
+      told += !closed_fit || closed_fit->rms_px > fit->rms_px + 1.0 ? 1 : 0;
+    }
+  }
+  WARN("jaw mirror: worst predicted-tip error " << Percentile(mirror_px, 1.0) << " px over " << mirror_px.size() << " views; on-axis fit told "
+                                                << told << "/" << open_views << " closed readings of open jaws");
+  REQUIRE(mirror_px.size() >= 10);
+  CHECK(Percentile(mirror_px, 1.0) <= 0.5);
+  CHECK(told >= 0.8 * open_views);
 }

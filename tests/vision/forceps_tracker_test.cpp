@@ -118,12 +118,12 @@ TEST_CASE("forceps pose on rendered sequences: strict PCP, re-detection after a 
   }
   // Regression floors for what is not met in full (the hidden case below holds the issue's 90 %): with this
   // 50-frame model, trained in this case's own process as CTest runs it, both tips are within 10 px in
-  // 0.81 of the frames (0.86 when another case trained a forest first: OpenCV's forest draws on a global
-  // random generator). The opening error median (2.2 deg) and the tips' re-acquisition (counted over
-  // frames with every part in view) meet the issue.
+  // 0.88 of the frames (0.81 before the 3D jaw model judged the readings; figures differ when another case
+  // trained a forest first: OpenCV's forest draws on a global random generator). The opening error median
+  // and the tips' re-acquisition (counted over frames with every part in view) meet the issue.
   const double tips = static_cast<double>(all.both_tips_within) / all.scored;
   WARN("forceps: both tips within 10 px " << tips << ", opening error median " << MedianOf(all.opening_error_deg) << " deg");
-  CHECK(tips >= 0.79);
+  CHECK(tips >= 0.85);
   CHECK(MedianOf(all.opening_error_deg) <= 5.0);
   REQUIRE(all.reacquisition_frames.size() == 2);
   for (int frames : all.reacquisition_frames) CHECK((frames >= 0 && frames <= 5));
@@ -137,11 +137,12 @@ TEST_CASE("forceps pose on rendered sequences: strict PCP, re-detection after a 
   CHECK(tracker.track(renderer.Render(LaparoscopeFrameSpec{}).image).status == ForcepsStatus::kLost);
 }
 
-// NOT MET YET, hence [!mayfail], and hidden ([.]) so that CTest does not train the model a second time for
-// a case that cannot fail; `test_vision "[forceps]"` runs it on the same figures. With this test's 50-frame
-// model 81-86 % of frames have both tips within 10 px; `smart-trocar eval forceps` (120-frame model, four
-// sequences) gives 0.89 / 0.85 / 0.87 on seeds 1 / 2 / 3. The misses are views with one jaw pointing at the
-// camera or the jaws edge-on, read as closed.
+// NOT MET YET with this test's model, hence [!mayfail], and hidden ([.]) so that CTest does not train the
+// model a second time for a case that cannot fail; `test_vision "[forceps]"` runs it on the same figures.
+// With this test's 50-frame model 88 % of frames have both tips within 10 px (in its own process);
+// `smart-trocar eval forceps` (120-frame model, four sequences) gives 0.930 / 0.908 / 0.916 / 0.935 on
+// seeds 1-4. The misses left are mostly views with one jaw pointing at the camera, its tip hypothesis
+// several px off or missing.
 TEST_CASE("forceps tips within 10 px in 90 % of frames", "[vision][forceps][.][!mayfail]") {
   const ForcepsSequenceFigures& all = SequenceFigures();
   REQUIRE(all.scored > 60);

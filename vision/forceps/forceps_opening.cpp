@@ -16,32 +16,33 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 using Params = Eigen::Matrix<double, 7, 1>;  // J (3), azimuth, elevation, roll, opening
+using AxisParams = Eigen::Matrix<double, 3, 1>;  // joint along the fixed axis, roll, opening
 
 Eigen::Vector3d Axis(const Params& x) {
   return {std::cos(x[4]) * std::cos(x[3]), std::cos(x[4]) * std::sin(x[3]), std::sin(x[4])};
 }
 
-// Levenberg-Marquardt with a forward-difference Jacobian from x; returns the final squared cost.
-template <typename Residuals>
-double Minimise(Params& x, const Residuals& residuals, int iterations) {
+// Levenberg-Marquardt with a forward-difference Jacobian from x (steps h(k)); returns the final squared cost.
+template <int N, typename Residuals, typename Step>
+double Minimise(Eigen::Matrix<double, N, 1>& x, const Residuals& residuals, int iterations, const Step& h) {
+  using Vec = Eigen::Matrix<double, N, 1>;
   double lambda = 1e-2;
   Eigen::VectorXd r = residuals(x);
   double cost = r.squaredNorm();
-  Eigen::MatrixXd jac(r.size(), 7);
+  Eigen::MatrixXd jac(r.size(), N);
   for (int it = 0; it < iterations; ++it) {
-    for (int k = 0; k < 7; ++k) {
-      Params xh = x;
-      const double h = k < 3 ? 1e-3 : 1e-5;
-      xh[k] += h;
-      jac.col(k) = (residuals(xh) - r) / h;
+    for (int k = 0; k < N; ++k) {
+      Vec xh = x;
+      xh[k] += h(k);
+      jac.col(k) = (residuals(xh) - r) / h(k);
     }
-    const Eigen::Matrix<double, 7, 7> jtj = jac.transpose() * jac;
-    const Params g = jac.transpose() * r;
+    const Eigen::Matrix<double, N, N> jtj = jac.transpose() * jac;
+    const Vec g = jac.transpose() * r;
     bool improved = false;
     for (int tries = 0; tries < 6 && !improved; ++tries) {
-      Eigen::Matrix<double, 7, 7> a = jtj;
+      Eigen::Matrix<double, N, N> a = jtj;
       a.diagonal() += lambda * (jtj.diagonal().array() + 1e-6).matrix();
-      const Params xn = x + a.ldlt().solve(-g);
+      const Vec xn = x + a.ldlt().solve(-g);
       const Eigen::VectorXd rn = residuals(xn);
       if (rn.squaredNorm() < cost) {
         x = xn, r = rn, cost = rn.squaredNorm(), lambda *= 0.3, improved = true;
@@ -52,6 +53,13 @@ double Minimise(Params& x, const Residuals& residuals, int iterations) {
     if (!improved) break;
   }
   return cost;
+}
+
+// The axis point nearest a viewing ray: minimise |X0 + s a - q ray| over s, q.
+Eigen::Vector3d AxisPointNearestRay(const ShaftAxis& axis, const Eigen::Vector3d& ray) {
+  const Eigen::Vector3d &a = axis.axis_in_camera, &X0 = axis.point_in_camera;
+  const double b = a.dot(ray), den = 1.0 - b * b;
+  return X0 + (den > 1e-9 ? (b * X0.dot(ray) - X0.dot(a)) / den : 0.0) * a;
 }
 
 }  // namespace
@@ -138,12 +146,9 @@ std::optional<ForcepsOpening> FitForcepsOpening(const cv::Mat& image, const Pinh
   const double image_angle = std::abs(PartAngles(parts)[1] - PartAngles(parts)[0]);
   std::vector<Params> starts;
   if (shaft_axis) {
-    const Eigen::Vector3d a = shaft_axis->axis_in_camera, X0 = shaft_axis->point_in_camera;
-    // The axis point nearest the joint's ray: minimise |X0 + s a - q ray| over s, q.
-    const double b = a.dot(ray), den = 1.0 - b * b;
-    const double s = den > 1e-9 ? (b * X0.dot(ray) - X0.dot(a)) / den : 0.0;
+    const Eigen::Vector3d a = shaft_axis->axis_in_camera;
     Params x;
-    x.head<3>() = X0 + s * a;
+    x.head<3>() = AxisPointNearestRay(*shaft_axis, ray);
     x[3] = std::atan2(a.y(), a.x());
     x[4] = std::asin(std::clamp(a.z(), -1.0, 1.0));
     starts.push_back(x);
@@ -165,7 +170,7 @@ std::optional<ForcepsOpening> FitForcepsOpening(const cv::Mat& image, const Pinh
       Params x = axis_start;
       x[5] = roll * 0.5 * kPi;
       x[6] = std::clamp(image_angle, 0.05, 1.5);
-      costs.push_back(Minimise(x, residuals, options.iterations));
+      costs.push_back(Minimise<7>(x, residuals, options.iterations, [](int k) { return k < 3 ? 1e-3 : 1e-5; }));
       const Eigen::VectorXd r = residuals(x);
       ForcepsOpening o;
       o.opening_rad = std::min(std::abs(x[6]), kPi);
@@ -191,6 +196,38 @@ std::optional<ForcepsOpening> FitForcepsOpening(const cv::Mat& image, const Pinh
         std::abs(fits[k].opening_rad - *previous_opening_rad) < std::abs(fits[best].opening_rad - *previous_opening_rad))
       best = k;
   return fits[best];
+}
+
+std::optional<JawModelFit> FitJawModelOnAxis(const PinholeCamera& camera, const ShaftAxis& axis, const PartPoints& parts,
+                                             const ForcepsOpeningOptions& options) {
+  if (auto e = options.Check(); !e.empty()) throw std::invalid_argument("forceps opening: " + e);
+  const double L = options.jaw_length_mm;
+  const Eigen::Vector3d a = axis.axis_in_camera, J0 = AxisPointNearestRay(axis, camera.ray(parts.joint));
+  if (J0.z() < 1) return std::nullopt;
+  auto residuals = [&](const AxisParams& x) {
+    Eigen::VectorXd r = Eigen::VectorXd::Constant(7, 1e3);
+    const Eigen::Vector3d J = J0 + x[0] * a;
+    const double t = std::abs(x[2]);
+    const ForcepsGeometry g = JawGeometry(J - L * std::cos(0.5 * t) * a, a, L, t, x[1]);
+    if (J.z() < 1 || g.jaw_tip[0].z() < 1 || g.jaw_tip[1].z() < 1) return r;
+    r.segment<2>(0) = camera.project(J) - parts.joint;
+    r.segment<2>(2) = camera.project(g.jaw_tip[0]) - parts.left;
+    r.segment<2>(4) = camera.project(g.jaw_tip[1]) - parts.right;
+    r[6] = options.opening_prior_px_per_rad * t;
+    return r;
+  };
+  const double image_angle = std::abs(PartAngles(parts)[1] - PartAngles(parts)[0]);
+  std::optional<JawModelFit> best;
+  double best_cost = 1e300;
+  for (int roll = 0; roll < 4; ++roll) {
+    AxisParams x(0.0, roll * 0.5 * kPi, std::clamp(image_angle, 0.05, 1.5));
+    const double cost = Minimise<3>(x, residuals, options.iterations, [](int k) { return k == 0 ? 1e-3 : 1e-5; });
+    if (cost >= best_cost) continue;
+    best_cost = cost;
+    const Eigen::VectorXd r = residuals(x);
+    best = JawModelFit{std::sqrt(r.head<6>().squaredNorm() / 6.0), J0 + x[0] * a, std::min(std::abs(x[2]), kPi)};
+  }
+  return best;
 }
 
 }  // namespace st::vision

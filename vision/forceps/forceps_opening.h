@@ -81,4 +81,16 @@ std::optional<ForcepsOpening> FitForcepsOpening(const cv::Mat& image, const Pinh
                                                 const ForcepsOpeningOptions& options = {},
                                                 const std::optional<double>& previous_opening_rad = std::nullopt);
 
+// The parts' residual under the 3D jaw model with the axis line held at the shaft's (measured once per
+// frame): the joint along the axis, the roll and the opening are fitted (the r_C, r_k, r_t above). For
+// judging many readings of one frame at a fraction of FitForcepsOpening's cost. nullopt when the axis
+// lies behind the camera. Throws std::invalid_argument when the options fail Check().
+struct JawModelFit {
+  double rms_px = 0.0;  // of the joint and both tips
+  Eigen::Vector3d joint_in_camera = Eigen::Vector3d::Zero();
+  double opening_rad = 0.0;
+};
+std::optional<JawModelFit> FitJawModelOnAxis(const PinholeCamera& camera, const ShaftAxis& axis, const PartPoints& parts,
+                                             const ForcepsOpeningOptions& options = {});
+
 }  // namespace st::vision

@@ -6,6 +6,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "vision/forceps/jaw_mirror.h"
+
 namespace st::vision {
 namespace {
 
@@ -31,6 +33,20 @@ bool EndsInTissue(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen:
   return tissue >= 2;
 }
 
+// The forest's best tip probability on the grid points within one grid step of px, and where; nullopt
+// outside the field.
+std::optional<PartCandidate> TipAt(const HogField& field, const PartForest& forest, const Eigen::Vector2d& px) {
+  const int i0 = static_cast<int>(std::lround(px.x() / HogField::kGrid)), j0 = static_cast<int>(std::lround(px.y() / HogField::kGrid));
+  std::optional<PartCandidate> best;
+  for (int j = j0 - 1; j <= j0 + 1; ++j)
+    for (int i = i0 - 1; i <= i0 + 1; ++i) {
+      if (i < field.i0() || i >= field.i1() || j < field.j0() || j >= field.j1()) continue;
+      const double p = forest.Probabilities(field, i, j)[static_cast<size_t>(PartClass::kTip)];
+      if (!best || p > best->probability) best = PartCandidate{Eigen::Vector2d(HogField::kGrid * i, HogField::kGrid * j), p};
+    }
+  return best;
+}
+
 }  // namespace
 
 std::string ForcepsTrackerOptions::Check() const {
@@ -43,6 +59,9 @@ std::string ForcepsTrackerOptions::Check() const {
   if (auto e = tip_refinement.Check(); !e.empty()) return "tip refinement: " + e;
   if (!(max_opening_fit_rms_px > 0)) return "max_opening_fit_rms_px must be positive";
   if (!(min_open_fit_rad >= 0)) return "min_open_fit_rad must not be negative";
+  if (!(model_sigma_px > 0)) return "model_sigma_px must be positive";
+  if (!(crf_margin >= 0) || max_reranked < 0) return "crf_margin and max_reranked must not be negative";
+  if (!(max_mirror_opening_rad > 0 && max_mirror_opening_rad < 3.14)) return "max_mirror_opening_rad must be in (0, pi)";
   if (!(roi_jaw_lengths > 1 && min_roi_px > 50)) return "roi_jaw_lengths must exceed 1 and min_roi_px 50";
   if (!(min_rotation >= 0 && min_rotation < 1 && min_confidence >= 0 && min_confidence < 1)) return "min_rotation and min_confidence must be in [0, 1)";
   return "";
@@ -58,23 +77,19 @@ PartPoints ForcepsTracker::Refine(const cv::Mat& image, const PartPoints& parts)
   return image.channels() == 3 ? RefineTips(image, parts, options_.tip_refinement) : parts;
 }
 
-// The 2D length prior cannot tell a foreshortened open jaw from clutter and favours the closed reading; the
-// 3D jaw model explains the length ratio of any open pair it fits (both jaws of the catalogue length,
-// equally opened about the shaft, at the depth of the shaft's width), so for such a pair the prior's
-// penalty is dropped. The model alone cannot tell a foreshortened jaw from a point in the middle of closed
-// jaws (a jaw foreshortened to that distance fits as well), so only tips that end in tissue, seen from the
-// closed reading's joint, are paired with the closed reading's tip. A closed previous reading says nothing
-// about where the two tips of opening jaws are, so the tips' temporal terms are left out of the comparison
-// then.
-std::optional<ForcepsTracker::OpenReading> ForcepsTracker::OpenAlternative(const ForcepsConfiguration& closed, const PartCandidates& candidates,
-                                                                           const EdgeMap& edges, double roi_side, const cv::Mat& image,
-                                                                           const std::optional<PartPoints>& previous) const {
-  if (image.channels() != 3) return std::nullopt;
+// Without the shaft's edges the 3D model fits nearly any two tips (the axis' elevation is free), so it only
+// lifts the 2D length prior's penalty for a pair it fits with a clear opening, and only tips that end in
+// tissue are paired with the closed reading's tip (a point in the middle of closed jaws would fit as
+// well). A closed previous reading says nothing about where the two tips of opening jaws are, so the tips'
+// temporal terms are left out of the comparison then.
+std::optional<ForcepsTracker::Reading> ForcepsTracker::OpenAlternative(const ForcepsConfiguration& closed, const PartCandidates& candidates,
+                                                                       const EdgeMap& edges, double roi_side, const cv::Mat& image,
+                                                                       const std::optional<PartPoints>& previous) const {
   ForcepsCrfOptions open_options = options_.crf;
   open_options.require_open = true;
   const bool previous_closed = previous && (previous->left - previous->right).norm() < options_.crf.min_part_distance_px;
   double best_score = closed.log_posterior - (previous_closed ? closed.temporal_tips : 0.0);
-  std::optional<OpenReading> best;
+  std::optional<Reading> best;
   const auto is_closed_tip = [&](const PartCandidate& u) { return (u.px - closed.parts.left).norm() < 1e-9; };
   for (const auto& t : candidates.tips) {
     if (is_closed_tip(t) || !EndsInTissue(image, closed.parts.joint, t.px, options_.colour_gate.max_red_minus_green)) continue;
@@ -89,7 +104,70 @@ std::optional<ForcepsTracker::OpenReading> ForcepsTracker::OpenAlternative(const
     const PartPoints parts = Refine(image, open->parts);
     const auto fit = FitForcepsOpening(image, options_.camera, parts, options_.opening);
     if (!fit || fit->rms_px > options_.max_opening_fit_rms_px || fit->opening_rad < options_.min_open_fit_rad) continue;
-    best = OpenReading{*open, parts}, best_score = score;
+    best = Reading{*open, parts}, best_score = score;
+  }
+  return best;
+}
+
+// With the shaft's edges the axis is fixed and the model's likelihood of the parts separates readings the
+// CRF cannot: each pair of tip hypotheses (one for closed jaws) gets its best joint and shaft point from
+// the CRF; those within crf_margin of the best CRF score are refined, fitted, and scored with the model's
+// term added. The tips the model predicts from the CRF's reading (each tip's mirror) join the hypotheses
+// where the forest sees a tip but none lies near. The 2D length prior stays (a second tip on the axis'
+// image line fits both ways, see forceps_opening_test.cpp); the end-in-tissue test goes, a short tip lying
+// over the other jaw being legitimate. nullopt when the axis is not measured: the caller falls back.
+std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfiguration& crf_best, const PartPoints& crf_parts,
+                                                              const PartCandidates& candidates, const HogField& field, const EdgeMap& edges,
+                                                              double roi_side, const cv::Mat& image, const std::optional<PartPoints>& previous) const {
+  const auto axis = MeasureShaftAxis(image, options_.camera, crf_parts, options_.opening.shaft);
+  if (!axis) return std::nullopt;
+  const auto crf_fit = FitJawModelOnAxis(options_.camera, *axis, crf_parts, options_.opening);
+  if (!crf_fit) return std::nullopt;
+  const bool previous_closed = previous && (previous->left - previous->right).norm() < options_.crf.min_part_distance_px;
+  const auto crf_score = [&](const ForcepsConfiguration& c) { return c.log_posterior - (previous_closed ? c.temporal_tips : 0.0); };
+  const auto model_term = [&](const JawModelFit& f) { return -3.0 * (f.rms_px * f.rms_px) / (options_.model_sigma_px * options_.model_sigma_px); };
+  std::vector<PartCandidate> tips = candidates.tips;
+  if (options_.propose_mirror_tips) {
+    const Eigen::Vector2d from[2] = {crf_parts.left, crf_parts.right};
+    for (int k = 0; k < (crf_best.closed ? 1 : 2); ++k)
+      for (const auto& p : MirrorTipPx(options_.camera, crf_fit->joint_in_camera, axis->axis_in_camera, options_.opening.jaw_length_mm, from[k],
+                                       options_.max_mirror_opening_rad)) {
+        if ((p - from[k]).norm() < options_.crf.min_part_distance_px) continue;
+        const bool known = std::any_of(tips.begin(), tips.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
+        const auto tip = known ? std::nullopt : TipAt(field, *model_->forest, p);
+        if (tip && tip->probability >= options_.candidates.min_probability) tips.push_back(*tip);
+      }
+  }
+  struct Scored {
+    ForcepsConfiguration configuration;
+    double crf = 0;
+  };
+  std::vector<Scored> readings;
+  PartCandidates pair = candidates;
+  for (size_t a = 0; a < tips.size(); ++a)
+    for (size_t b = a; b < tips.size(); ++b) {
+      pair.tips = a == b ? std::vector<PartCandidate>{tips[a]} : std::vector<PartCandidate>{tips[a], tips[b]};
+      ForcepsCrfOptions o = options_.crf;
+      o.require_open = a != b;
+      if (auto c = InferForcepsPose(pair, edges, model_->priors, roi_side, previous, o)) readings.push_back({*c, crf_score(*c)});
+    }
+  std::sort(readings.begin(), readings.end(), [](const Scored& x, const Scored& y) { return x.crf > y.crf; });
+  const double top = std::max(crf_score(crf_best), readings.empty() ? -1e300 : readings.front().crf);
+  Reading best{crf_best, crf_parts};
+  double best_score = crf_score(crf_best) + model_term(*crf_fit);
+  int fitted = 0;
+  for (const auto& r : readings) {
+    if (r.crf < top - options_.crf_margin || fitted >= options_.max_reranked) break;
+    if ((r.configuration.parts.left - crf_best.parts.left).norm() < 1e-9 && (r.configuration.parts.right - crf_best.parts.right).norm() < 1e-9 &&
+        (r.configuration.parts.joint - crf_best.parts.joint).norm() < 1e-9)
+      continue;
+    if (r.crf <= best_score) break;  // the model's term is never positive
+    ++fitted;
+    const PartPoints parts = Refine(image, r.configuration.parts);
+    const auto fit = FitJawModelOnAxis(options_.camera, *axis, parts, options_.opening);
+    if (!fit) continue;
+    const double score = r.crf + model_term(*fit);
+    if (score > best_score) best = Reading{r.configuration, parts}, best_score = score;
   }
   return best;
 }
@@ -109,8 +187,12 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
   auto best = InferForcepsPose(candidates, edges, model_->priors, roi_side, previous, options_.crf);
   if (!best) return pose;
   pose.parts = Refine(image, best->parts);
-  if (best->closed) {
-    if (auto open = OpenAlternative(*best, candidates, edges, roi_side, image, previous)) best = open->configuration, pose.parts = open->parts;
+  if (image.channels() == 3) {
+    if (auto r = Rerank(*best, pose.parts, candidates, field, edges, roi_side, image, previous)) {
+      best = r->configuration, pose.parts = r->parts;
+    } else if (best->closed) {
+      if (auto open = OpenAlternative(*best, candidates, edges, roi_side, image, previous)) best = open->configuration, pose.parts = open->parts;
+    }
   }
   const Eigen::Vector2d d = best->parts.shaft - best->parts.joint;
   pose.shaft_angle_rad = std::atan2(d.y(), d.x());

@@ -4,9 +4,17 @@
 // likelihood or consistency is low, the region is widened to the whole frame and the frame is detected
 // again; without a credible configuration there either, the instrument is reported lost and the next frame
 // starts from the whole frame. No manual re-initialisation.
-// A closed reading (one hypothesis for both tips) is challenged by the open pairs of its tip with each tip
-// hypothesis that ends in tissue: one the 3D jaw model fits with a clear opening is scored without the 2D
-// length prior (the view explains a foreshortened jaw) and replaces the closed reading when it scores higher.
+// The CRF's reading is then judged by the 3D jaw model (forceps_opening.h) when the shaft's edges fix its
+// axis: every pair of tip hypotheses (one hypothesis for closed jaws) gets its best joint and shaft point
+// from the CRF, and the readings near the best CRF score gain the model's likelihood of their parts,
+// -1/2 sum (r / sigma)^2 over the joint's and tips' residuals; the best total wins. A closed reading of
+// open jaws with one jaw foreshortened, or seen near edge-on (the short tip over the long jaw), leaves the
+// closed jaws' tip off the shaft's image line, where no closed forceps at the shaft's depth and tilt puts
+// it. The tips the model predicts from the CRF's tips (each jaw's mirror about the axis, jaw_mirror.h)
+// join the hypotheses where the forest sees a tip but none lies near (the short jaw's tip after a return).
+// Without the edges a closed reading is challenged as before: by the open pairs of its tip with each tip
+// hypothesis that ends in tissue, one the model fits with a clear opening scored without the 2D length
+// prior.
 // Thread-safety: a ForcepsTracker holds the last pose; not thread-safe, use one per video stream. The
 // model it shares is immutable.
 #pragma once
@@ -40,6 +48,18 @@ struct ForcepsTrackerOptions {
   // Smallest 3D opening, rad, for an open configuration fitted by the jaw model to challenge a closed
   // reading: the closed component of the priors ends near 0.25 rad (ForcepsPriorsOptions::closed_below_rad).
   double min_open_fit_rad = 0.25;
+  // Spread of the parts' residual under the 3D jaw model, px: the localisation of the part hypotheses
+  // after refinement (a few px), by which the model's likelihood enters a reading's score.
+  double model_sigma_px = 3.0;
+  // Whether the tip the model predicts from a closed reading's tip is proposed where no hypothesis lies
+  // within the suppression radius, with the forest's tip probability there (at least the candidates'
+  // min_probability), and largest opening for it, rad (the catalogue's grasper opens to ~70 degrees).
+  bool propose_mirror_tips = true;
+  double max_mirror_opening_rad = 1.2;
+  // Readings (pairs of tip hypotheses) whose CRF score is within crf_margin (nats) of the best are judged
+  // by the model too, at most max_reranked of them (each costs a fit).
+  double crf_margin = 8.0;
+  int max_reranked = 16;
   // Side of the region of interest, in longest-jaw lengths (px) of the last pose: the shaft point lies
   // 1.5 jaw lengths behind the joint and the instrument moves between frames. Never below min_roi_px.
   double roi_jaw_lengths = 5.0;
@@ -77,13 +97,17 @@ class ForcepsTracker {
  private:
   ForcepsPose Detect(const cv::Mat& image, const cv::Mat& grey, const cv::Rect& roi, const std::optional<PartPoints>& previous) const;
   PartPoints Refine(const cv::Mat& image, const PartPoints& parts) const;
-  struct OpenReading {
+  struct Reading {
     ForcepsConfiguration configuration;
     PartPoints parts;  // refined
   };
-  // An open configuration that explains the frame better than a closed reading, judged with the 3D jaw model.
-  std::optional<OpenReading> OpenAlternative(const ForcepsConfiguration& closed, const PartCandidates& candidates, const EdgeMap& edges,
-                                             double roi_side, const cv::Mat& image, const std::optional<PartPoints>& previous) const;
+  // The reading the CRF and the 3D jaw model together prefer (colour frames with the shaft's edges found).
+  std::optional<Reading> Rerank(const ForcepsConfiguration& crf_best, const PartPoints& crf_parts, const PartCandidates& candidates,
+                                const HogField& field, const EdgeMap& edges, double roi_side, const cv::Mat& image,
+                                const std::optional<PartPoints>& previous) const;
+  // Without the edges: an open configuration that explains the frame better than a closed reading.
+  std::optional<Reading> OpenAlternative(const ForcepsConfiguration& closed, const PartCandidates& candidates, const EdgeMap& edges,
+                                         double roi_side, const cv::Mat& image, const std::optional<PartPoints>& previous) const;
   std::shared_ptr<const ForcepsModel> model_;
   ForcepsTrackerOptions options_;
   std::optional<ForcepsPose> last_;
