@@ -22,20 +22,6 @@ constexpr double kPi = 3.14159265358979323846;
 
 using st::testing::Median;
 
-// One grasper sweeping from 50 to 150 mm deep, its shaft leaving the view towards the upper right.
-LaparoscopeFrameSpec SweepSpec(int i, int n) {
-  const auto pose = st::testing::Sweep(i, n);
-  LaparoscopeFrameSpec spec;
-  LaparoscopeInstrument ins;
-  ins.tip_in_scene = pose.tip_in_camera_mm;
-  ins.axis_in_scene = pose.dir_to_handle;
-  ins.jaw_opening_rad = 0.25;
-  spec.instruments.push_back(ins);
-  spec.imaging.blur_sigma_px = 0.7;
-  spec.imaging.noise_sigma = 3.0;
-  return spec;
-}
-
 struct Errors {
   std::vector<double> tip_px, angle_deg, tip_mm, row_diff_px, disparity_px;
   int found = 0;
@@ -53,7 +39,7 @@ Errors MonocularErrors() {
   FrangiTracker tracker(options);
   Errors e;
   for (int i = 0; i < kFrames; ++i) {
-    const LaparoscopeFrame frame = renderer.Render(SweepSpec(i, kFrames));
+    const LaparoscopeFrame frame = renderer.Render(st::testing::SweepFrame(i, kFrames, 0.25));
     const auto& truth = frame.instruments.front();
     const TrackedFrame result = tracker.track(frame.image);
     if (result.instruments.empty()) continue;
@@ -82,7 +68,7 @@ Errors StereoErrors() {
   StereoTipTracker tracker(stereo, StereoTipTrackerOptions{});
   Errors e;
   for (int i = 0; i < kFrames; ++i) {
-    const StereoFrame frame = renderer.RenderStereo(SweepSpec(i, kFrames), 5.0);
+    const StereoFrame frame = renderer.RenderStereo(st::testing::SweepFrame(i, kFrames, 0.25), 5.0);
     const auto& truth = frame.left.instruments.front();
     const TrackedFrame result = tracker.track(frame.left.image, frame.right.image);
     if (result.instruments.empty() || !result.instruments.front().tip_in_camera_mm) continue;

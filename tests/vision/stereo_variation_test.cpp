@@ -26,17 +26,7 @@ TEST_CASE("the stereo tip tracker holds on other tissue with rolled, wider jaws"
   StereoTipTracker tracker(stereo, StereoTipTrackerOptions{});
   std::vector<double> tip_mm, tip_px;
   for (int i = 0; i < kFrames; ++i) {
-    const auto pose = st::testing::Sweep(i, kFrames);
-    LaparoscopeFrameSpec spec;
-    LaparoscopeInstrument ins;
-    ins.tip_in_scene = pose.tip_in_camera_mm;
-    ins.axis_in_scene = pose.dir_to_handle;
-    ins.jaw_opening_rad = 0.4;
-    ins.roll_rad = 0.7;
-    spec.instruments.push_back(ins);
-    spec.imaging.blur_sigma_px = 0.7;
-    spec.imaging.noise_sigma = 3.0;
-    const StereoFrame frame = renderer.RenderStereo(spec, 5.0);
+    const StereoFrame frame = renderer.RenderStereo(st::testing::SweepFrame(i, kFrames, 0.4, 0.7), 5.0);
     const auto& truth = frame.left.instruments.front();
     const TrackedFrame result = tracker.track(frame.left.image, frame.right.image);
     if (result.instruments.empty() || !result.instruments.front().tip_in_camera_mm) continue;
