@@ -1,6 +1,6 @@
-// smart-trocar track: per-frame tracking of a video or a folder of frames. This build has the endoscope
-// mode (markerless instruments in laparoscope video); the trocar mode (--poster, the ceiling poster and
-// disc markers) dispatches from here once it exists.
+// smart-trocar track: per-frame tracking of a video or a folder of frames: the trocar camera's pose from the
+// ceiling (and the disc marker into the tool CSV), markerless instruments in laparoscope video
+// (--endoscope), or the articulated forceps and its jaw opening in laparoscope video (--forceps).
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -15,7 +15,9 @@
 
 #include "server/cli/args.h"
 #include "server/cli/registry.h"
+#include "server/io/forceps_csv.h"
 #include "server/io/frame_source.h"
+#include "server/track/forceps_tracking.h"
 #include "server/track/trocar_tracking.h"
 #include "vision/endoscope/frangi_tracker.h"
 #include "vision/endoscope/insertion_points.h"
@@ -161,12 +163,30 @@ int TrackTrocar(const st::cli::Args& args) {
   return 0;
 }
 
+int TrackForceps(const st::cli::Args& args) {
+  if (!args.has("camera") || !args.has("out")) throw st::cli::UsageError("--forceps needs --camera CAM and --out FILE");
+  st::server::ForcepsTrackingJob job;
+  job.camera = args.get("camera");
+  job.out = args.get("out");
+  if (const auto v = args.get_optional("video")) job.video = *v;
+  if (const auto f = args.get_optional("frames")) job.frames = *f;
+  job.fps = args.get_double("fps");
+  job.training_frames = static_cast<int>(args.get_int("training-frames"));
+  job.jaw_length_mm = args.get_double("jaw-length-mm");
+  job.shaft_diameter_mm = args.get_double("shaft-diameter-mm");
+  job.log = &std::cerr;
+  const st::server::ForcepsTrackingSummary s = st::server::RunForcepsTracking(job);
+  std::cerr << "smart-trocar track: " << s.frames << " frames, " << s.found << " with the forceps -> " << job.out.string() << "\n";
+  return 0;
+}
+
 int Track(const std::vector<std::string>& argv) {
   st::cli::Args args(
       "smart-trocar track --endoscope --camera CAM [--stereo STEREO_CAM] (--video FILE | --frames DIR) --out endo.csv\n"
       "       smart-trocar track --camera CAM (--poster MAP | --aruco-area WxH) (--video FILE | --frames DIR) --out poses.csv "
       "[--rig RIG --catalog CATALOG --tools tools.csv]\n"
-      "       smart-trocar track --camera CAM --markerless X,Y,W,H --rig RIG (--video FILE | --frames DIR) --out poses.csv",
+      "       smart-trocar track --camera CAM --markerless X,Y,W,H --rig RIG (--video FILE | --frames DIR) --out poses.csv\n"
+      "       smart-trocar track --forceps --camera CAM (--video FILE | --frames DIR) --out forceps.csv",
       std::string("Tracks instruments frame by frame. --endoscope: markerless instruments in laparoscope video, "
                   "monocular (Frangi shaft edges, 3D from the shaft radius) or with --stereo (Hough line pairs, "
                   "tip triangulated). STEREO_CAM holds the right camera (camera-file keys) and R, T of "
@@ -183,8 +203,15 @@ int Track(const std::vector<std::string>& argv) {
           "(room_from_camera; valid=0 where no pose was found); with --rig/--catalog/--tools also the disc marker "
           "into the tool CSV of DESIGN.md. --markerless: no poster; the rotation relative to the first frame from ceiling "
           "features (KLT) in the region X,Y,W,H (px), the camera turning about the rig's pivot; the pose CSV then holds "
-          "the camera in the first frame's camera frame (mm), not in the room.");
+          "the camera in the first frame's camera frame (mm), not in the room.\n"
+          "--forceps: the articulated forceps (CRF over part-forest hypotheses; its detector is trained at start-up on "
+          "rendered frames, ~15 s) and its 3D jaw opening, one row per frame:\n  " +
+          std::string(st::server::kForcepsCsvHeader) +
+          "\nfound=0 rows leave the rest empty; `analyze --gripper` reads the opening as the gripper signal.");
   args.flag("endoscope", "track instruments in laparoscope video")
+      .flag("forceps", "track the articulated forceps and its jaw opening in laparoscope video")
+      .option("training-frames", "N", "forceps: rendered frames the part detector is trained on", "120")
+      .option("jaw-length-mm", "MM", "forceps: jaw length of the 3D jaw model", "12")
       .option("poster", "MAP", "trocar mode: the poster map")
       .option("aruco-area", "WxH", "trocar mode: an ArUco grid board for that area (mm) instead of a poster")
       .option("markerless", "X,Y,W,H", "trocar mode without a poster: rotation from ceiling features in that region")
@@ -197,15 +224,17 @@ int Track(const std::vector<std::string>& argv) {
       .option("video", "FILE", "input video")
       .option("frames", "DIR", "input frames folder")
       .option("fps", "HZ", "frame rate for t_s with --frames", "30")
-      .option("shaft-diameter-mm", "MM", "instrument shaft diameter, monocular 3D", "5")
+      .option("shaft-diameter-mm", "MM", "instrument shaft diameter (monocular 3D, forceps jaw model)", "5")
       .option("out", "FILE", "output CSV");
   args.parse(argv);
+  if (args.is_set("endoscope") && args.is_set("forceps")) throw st::cli::UsageError("give at most one of --endoscope and --forceps");
+  if (args.is_set("forceps")) return TrackForceps(args);
   if (!args.is_set("endoscope")) return TrackTrocar(args);
   if (!args.has("camera")) throw st::cli::UsageError("--endoscope needs --camera CAM");
   if (!args.has("out")) throw st::cli::UsageError("--endoscope needs --out FILE");
   return TrackEndoscope(args);
 }
 
-const st::cli::RegisterCommand kTrack("", "track", "trocar pose from the ceiling, or instruments in laparoscope video (--endoscope)", Track);
+const st::cli::RegisterCommand kTrack("", "track", "trocar pose from the ceiling, or instruments in laparoscope video (--endoscope, --forceps)", Track);
 
 }  // namespace
