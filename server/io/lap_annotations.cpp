@@ -132,11 +132,23 @@ LapScore ScoreLapTracking(const LapAnnotations& annotations,
 }
 
 
-namespace {
+LapSequence ListLapSequence(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(dir / "frames")) throw std::invalid_argument("no frames/ folder in " + dir.string());
+  std::vector<fs::path> xmls;
+  LapSequence sequence;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".xml") xmls.push_back(e.path());
+  if (xmls.size() != 1) throw std::invalid_argument(dir.string() + " must hold exactly one annotation .xml, found " + std::to_string(xmls.size()));
+  sequence.annotations = xmls[0];
+  for (const auto& e : fs::directory_iterator(dir / "frames"))
+    if (e.path().extension() == ".png") sequence.frames.push_back(e.path());
+  if (sequence.frames.empty()) throw std::invalid_argument("no PNG frames in " + (dir / "frames").string());
+  std::sort(sequence.frames.begin(), sequence.frames.end());
+  return sequence;
+}
 
-namespace fs = std::filesystem;
-
-long long FrameNumber(const fs::path& file) {
+long long LapFrameNumber(const std::filesystem::path& file) {
   std::string digits;
   for (char ch : file.stem().string()) {
     if (std::isdigit(static_cast<unsigned char>(ch))) digits += ch;
@@ -144,6 +156,10 @@ long long FrameNumber(const fs::path& file) {
   if (digits.empty()) throw std::invalid_argument("frame file name has no frame number: " + file.string());
   return std::stoll(digits);
 }
+
+namespace {
+
+namespace fs = std::filesystem;
 
 // The point an annotation of the instrument's head is matched to.
 Eigen::Vector2d HeadOf(const st::vision::InstrumentTrack& t) { return t.head_px.value_or(t.tip_px); }
@@ -172,20 +188,9 @@ void DrawOverlay(cv::Mat& image, const st::vision::TrackedFrame& frame, const st
 
 LapEvaluation EvaluateLapSequence(const fs::path& dir, const std::vector<int>& thresholds,
                                   const std::optional<fs::path>& debug_dir) {
-  if (!fs::is_directory(dir / "frames")) throw std::invalid_argument("no frames/ folder in " + dir.string());
-  std::vector<fs::path> xmls, frames;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().extension() == ".xml") xmls.push_back(e.path());
-  }
-  if (xmls.size() != 1) {
-    throw std::invalid_argument(dir.string() + " must hold exactly one annotation .xml, found " + std::to_string(xmls.size()));
-  }
-  for (const auto& e : fs::directory_iterator(dir / "frames")) {
-    if (e.path().extension() == ".png") frames.push_back(e.path());
-  }
-  if (frames.empty()) throw std::invalid_argument("no PNG frames in " + (dir / "frames").string());
-  std::sort(frames.begin(), frames.end());
-  const LapAnnotations truth = ReadLapAnnotations(xmls[0]);
+  const LapSequence sequence = ListLapSequence(dir);
+  const std::vector<fs::path>& frames = sequence.frames;
+  const LapAnnotations truth = ReadLapAnnotations(sequence.annotations);
   const auto& debug = debug_dir;
   if (debug) fs::create_directories(*debug);
 
@@ -203,7 +208,7 @@ LapEvaluation EvaluateLapSequence(const fs::path& dir, const std::vector<int>& t
     const auto t0 = std::chrono::steady_clock::now();
     const st::vision::TrackedFrame result = tracker.track(image);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const long long number = FrameNumber(file);
+    const long long number = LapFrameNumber(file);
     auto& list = estimates[number];
     for (const auto& inst : result.instruments) {
       const Eigen::Vector2d head = HeadOf(inst);

@@ -29,6 +29,18 @@ using LapAnnotations = std::map<long long, std::vector<LapToolAnnotation>>;
 LapAnnotations ParseLapAnnotations(const std::string& xml, const std::string& source);
 LapAnnotations ReadLapAnnotations(const std::filesystem::path& path);
 
+// An annotated sequence folder: DIR/frames/*.png in name order and the one *.xml of DIR. Throws
+// std::invalid_argument for a missing frames/ folder, no PNG frame, or not exactly one XML.
+struct LapSequence {
+  std::vector<std::filesystem::path> frames;
+  std::filesystem::path annotations;
+};
+LapSequence ListLapSequence(const std::filesystem::path& dir);
+
+// A frame's number: the digits of its file name ("001175.png" -> 1175). Throws std::invalid_argument
+// when the name has none.
+long long LapFrameNumber(const std::filesystem::path& file);
+
 // One estimated instrument head of a frame: position and shaft direction (any sign).
 struct LapEstimate {
   double x = 0, y = 0;        // pixels

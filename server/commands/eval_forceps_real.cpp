@@ -1,0 +1,100 @@
+// smart-trocar eval forceps-real: the CRF forceps tracker on the real annotated laparoscopic sequence
+// (DIR/frames/*.png and one annotation XML, server/io/lap_annotations.h), where its annotations apply: they
+// mark the instrument's head (clevis and jaws) and the shaft direction, not the jaw tips, so the tracker's
+// joint is scored against the head and its joint -> shaft direction against the shaft angle; tips and
+// opening have no truth there. The detector is the one `track --forceps` uses, trained on rendered frames
+// only: this measures how far it carries to a real instrument it has never seen.
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "server/cli/args.h"
+#include "server/cli/registry.h"
+#include "server/io/lap_annotations.h"
+#include "vision/forceps/forceps_drawing.h"
+#include "vision/forceps/forceps_model.h"
+#include "vision/forceps/forceps_tracker.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+int EvalForcepsReal(const std::vector<std::string>& argv) {
+  st::cli::Args args("smart-trocar eval forceps-real --data DIR [--fov-deg D] [--draw OUT]",
+                     "Tracks DIR/frames/*.png in name order with the CRF forceps tracker (detector trained at start-up on "
+                     "rendered frames) and scores its joint against the instrument heads of the annotation XML in DIR, "
+                     "as eval lap-tracking does (nearest estimate per annotation; a frame without a pose is a miss). "
+                     "Prints JSON {frames, found, annotations, within_px{10..50}, median_px, angle_median_deg, fps}.");
+  args.option("data", "DIR", "folder with frames/*.png and one annotation .xml", std::nullopt, true)
+      .option("fov-deg", "D", "horizontal field of view of the laparoscope, for the 3D jaw model", "70")
+      .option("scale", "S", "resize the frames by S before tracking (the detector knows the rendered instrument's pixel size)", "1")
+      .option("draw", "OUT", "write every frame with the pose drawn as PNG");
+  args.parse(argv);
+  const fs::path dir = args.get("data");
+  const double fov_deg = args.get_double("fov-deg");
+  if (!(fov_deg > 10 && fov_deg < 170)) throw st::cli::UsageError("--fov-deg must be in (10, 170)");
+  const double scale = args.get_double("scale");
+  if (!(scale >= 0.25 && scale <= 4)) throw st::cli::UsageError("--scale must be in [0.25, 4]");
+  const st::server::LapSequence sequence = st::server::ListLapSequence(dir);
+  const std::vector<fs::path>& frames = sequence.frames;
+  const st::server::LapAnnotations truth = st::server::ReadLapAnnotations(sequence.annotations);
+  const auto draw = args.get_optional("draw");
+  if (draw) fs::create_directories(*draw);
+
+  cv::setNumThreads(1);
+  const auto read = [&](const fs::path& file) {
+    cv::Mat image = cv::imread(file.string(), cv::IMREAD_COLOR);
+    if (image.empty()) throw std::invalid_argument("cannot read frame " + file.string());
+    if (scale != 1) cv::resize(image, image, cv::Size(), scale, scale, scale > 1 ? cv::INTER_LINEAR : cv::INTER_AREA);
+    return image;
+  };
+  const cv::Mat first = read(frames.front());
+  auto model = std::make_shared<const st::vision::ForcepsModel>(st::vision::TrainForcepsModel({}));
+  st::vision::ForcepsTrackerOptions options;
+  options.camera = st::vision::PinholeCamera::FromFieldOfView(first.cols, first.rows, fov_deg * M_PI / 180.0);
+  st::vision::ForcepsTracker tracker(model, options);
+  std::map<long long, std::vector<st::server::LapEstimate>> estimates;
+  double seconds = 0;
+  int found = 0;
+  for (const fs::path& file : frames) {
+    const cv::Mat image = read(file);
+    if (image.size() != first.size()) throw std::invalid_argument(file.string() + " differs in size from the first frame");
+    const auto t0 = std::chrono::steady_clock::now();
+    const st::vision::ForcepsPose pose = tracker.track(image);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    auto& list = estimates[st::server::LapFrameNumber(file)];
+    if (pose.status == st::vision::ForcepsStatus::kOk) {
+      ++found;
+      const Eigen::Vector2d d = (pose.parts.shaft - pose.parts.joint).normalized();
+      list.push_back({pose.parts.joint.x() / scale, pose.parts.joint.y() / scale, d.x(), d.y()});
+    }
+    if (draw) {
+      cv::Mat out = image.clone();
+      st::vision::DrawForcepsPose(out, pose, nullptr);
+      cv::imwrite((fs::path(*draw) / ("forceps_real_" + file.stem().string() + ".png")).string(), out);
+    }
+  }
+  const st::server::LapScore score = st::server::ScoreLapTracking(truth, estimates, {10, 20, 30, 40, 50});
+  nlohmann::ordered_json out;
+  out["frames"] = score.frames;
+  out["found"] = found;
+  out["annotations"] = score.annotations;
+  nlohmann::ordered_json within;
+  for (const auto& [t, share] : score.within_px) within[std::to_string(t)] = share;
+  out["within_px"] = within;
+  out["median_px"] = score.median_px;
+  out["angle_median_deg"] = score.angle_median_deg;
+  out["fps"] = seconds > 0 ? static_cast<double>(frames.size()) / seconds : 0.0;
+  std::cout << out.dump() << "\n";
+  return 0;
+}
+
+const st::cli::RegisterCommand kEvalForcepsReal("eval", "forceps-real", "the CRF forceps tracker's joint on an annotated real laparoscopic sequence",
+                                                EvalForcepsReal);
+
+}  // namespace
