@@ -22,7 +22,7 @@ ForcepsTrackingSummary RunForcepsTracking(const ForcepsTrackingJob& job) {
   vision::ForcepsTrackerOptions options;
   options.camera = vision::LoadCamera(job.camera);
   options.opening.jaw_length_mm = job.jaw_length_mm;
-  options.opening.shaft_radius_mm = 0.5 * job.shaft_diameter_mm;
+  options.opening.shaft.shaft_radius_mm = 0.5 * job.shaft_diameter_mm;
   if (auto why = options.Check(); !why.empty()) throw std::invalid_argument("forceps tracking: " + why);
   // Open the input before the training, so that a wrong path fails at once.
   auto source = job.video ? FrameSource::Video(*job.video, job.fps) : FrameSource::Folder(*job.frames, job.fps);
