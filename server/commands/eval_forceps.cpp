@@ -9,18 +9,28 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "analytics/stats/summary.h"
 #include "server/cli/args.h"
 #include "server/cli/registry.h"
 #include "vision/forceps/forceps_drawing.h"
 #include "vision/forceps/forceps_evaluation.h"
+#include "vision/forceps/forceps_tip_evidence.h"
 
 namespace {
 
 double TruthImageOpening(const st::vision::ForcepsTruth& t) {
   const Eigen::Vector2d a = st::vision::PartAngles({t.left_tip_px, t.right_tip_px, t.joint_px, t.shaft_point_px});
   return std::abs(a[1] - a[0]);
+}
+
+// The tip evidence of one jaw-length group (see forceps_tip_evidence.h).
+nlohmann::json EvidenceJson(const st::vision::TipEvidenceFigures::Group& g) {
+  const double n = std::max(1, g.tips);
+  if (g.probability.empty()) return {{"tips", 0}};
+  return {{"tips", g.tips}, {"hypothesis_within_10px", g.within_10px / n}, {"hypothesis_within_5px", g.within_5px / n},
+          {"tip_probability_median", st::analytics::Median(g.probability)}, {"tip_probability_p10", st::analytics::Percentile(g.probability, 10.0)}};
 }
 
 // Distance from `to` to the nearest tip hypothesis, px (1e9 without any).
@@ -55,6 +65,7 @@ int EvalForceps(const std::vector<std::string>& argv) {
   options.camera = st::vision::ForcepsCamera();
   st::vision::ForcepsTracker tracker(model, options);
   st::vision::ForcepsSequenceFigures all;
+  st::vision::TipEvidenceFigures evidence;
   nlohmann::json per_sequence = nlohmann::json::array();
   const auto seed = static_cast<std::uint64_t>(args.get_int("seed"));
   for (int s = 0; s < sequences; ++s) {
@@ -62,6 +73,13 @@ int EvalForceps(const std::vector<std::string>& argv) {
     const auto seq = st::vision::ForcepsSequence(seed * 100 + static_cast<std::uint64_t>(s), options.camera, frames, frames / 2);
     const auto fig = st::vision::RunForcepsSequence(renderer, seq, tracker, [&](int f, const st::vision::LaparoscopeFrame& frame,
                                                                                const st::vision::ForcepsPose& pose, const st::vision::ForcepsFrameScore& score) {
+      st::vision::TipEvidence tip_evidence;
+      if (score.scored && !seq[static_cast<size_t>(f)].away) {
+        cv::Mat grey;
+        cv::cvtColor(frame.image, grey, cv::COLOR_BGR2GRAY);
+        tip_evidence = st::vision::MeasureTipEvidence(grey, seq[static_cast<size_t>(f)].truth, *model->forest, pose.tip_hypotheses);
+        evidence.Add(tip_evidence);
+      }
       if (per_frame)
         std::cerr << "seq " << s << " frame " << f << (pose.status == st::vision::ForcepsStatus::kOk ? " ok" : " lost") << (pose.full_frame ? " full" : " roi")
                   << " L " << score.left_error_px << " R " << score.right_error_px << " C " << score.joint_error_px << " open "
@@ -70,7 +88,8 @@ int EvalForceps(const std::vector<std::string>& argv) {
                   << " jawpx " << (seq[static_cast<size_t>(f)].truth.left_tip_px - seq[static_cast<size_t>(f)].truth.joint_px).norm() << "/"
                   << (seq[static_cast<size_t>(f)].truth.right_tip_px - seq[static_cast<size_t>(f)].truth.joint_px).norm() << " hypL "
                   << Nearest(pose.tip_hypotheses, seq[static_cast<size_t>(f)].truth.left_tip_px) << " hypR "
-                  << Nearest(pose.tip_hypotheses, seq[static_cast<size_t>(f)].truth.right_tip_px) << "\n";
+                  << Nearest(pose.tip_hypotheses, seq[static_cast<size_t>(f)].truth.right_tip_px) << " pL " << tip_evidence.tip_probability[0]
+                  << " pR " << tip_evidence.tip_probability[1] << (score.scored && !seq[static_cast<size_t>(f)].away ? " scored" : "") << "\n";
       if (!draw || f % draw_every != 0) return;
       cv::Mat out = frame.image.clone();
       st::vision::DrawForcepsPose(out, pose, &seq[static_cast<size_t>(f)].truth);
@@ -105,6 +124,8 @@ int EvalForceps(const std::vector<std::string>& argv) {
       {"priors", {{"log_ratio_mean", model->priors.log_ratio_mean}, {"log_ratio_sigma", model->priors.log_ratio_sigma},
                   {"closed_weight", model->priors.closed.weight}, {"closed_mean_rad", {model->priors.closed.mean.x(), model->priors.closed.mean.y()}},
                   {"open_mean_rad", {model->priors.open.mean.x(), model->priors.open.mean.y()}}}},
+      {"tip_evidence", {{"short_jaw_px", evidence.short_jaw_px}, {"short_jaws", EvidenceJson(evidence.short_jaws)},
+                        {"long_jaws", EvidenceJson(evidence.long_jaws)}}},
       {"sequences", per_sequence}};
   std::cout << out.dump(2) << "\n";
   return 0;

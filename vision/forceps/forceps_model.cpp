@@ -19,11 +19,38 @@ double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const
   return (p - (a + t * ab)).norm();
 }
 
+// One of the eight symmetries of the image rectangle (flips, quarter turns): a laparoscope looks at the
+// instrument at any roll about its optical axis, and a mirrored scene is as possible as the scene, so each
+// rendered frame gives up to eight views of the parts, with their own alignment to the 5 px patch grid.
+struct ImageSymmetry {
+  int index = 0;  // 0 identity, 1 flip x, 2 flip y, 3 half turn, 4-7 the same after a transpose
+  cv::Mat Apply(const cv::Mat& m) const {
+    cv::Mat t = index >= 4 ? m.t() : m, out;
+    const int k = index % 4;
+    if (k == 0) return t.clone();
+    cv::flip(t, out, k == 1 ? 1 : k == 2 ? 0 : -1);
+    return out;
+  }
+  Eigen::Vector2d Apply(const Eigen::Vector2d& p, int width, int height) const {
+    Eigen::Vector2d q = index >= 4 ? Eigen::Vector2d(p.y(), p.x()) : p;
+    const int w = index >= 4 ? height : width, h = index >= 4 ? width : height;
+    const int k = index % 4;
+    if (k == 1 || k == 3) q.x() = (w - 1) - q.x();
+    if (k == 2 || k == 3) q.y() = (h - 1) - q.y();
+    return q;
+  }
+};
+
+// The order in which views are taken: identity first, then the views that change the grid alignment most.
+constexpr int kSymmetryOrder[8] = {0, 3, 4, 7, 1, 2, 5, 6};
+
 }  // namespace
 
 std::string ForcepsTrainingOptions::Check() const {
   if (frames < 4) return "frames must be at least 4";
   if (!(positive_radius_px > 0 && negative_radius_px > positive_radius_px)) return "need 0 < positive_radius_px < negative_radius_px";
+  if (views_per_frame < 1 || views_per_frame > 8) return "views_per_frame must be in [1, 8]";
+  if (jaw_middle_per_frame < 0) return "jaw_middle_per_frame must not be negative";
   if (background_per_frame < 1 || shaft_per_frame < 1) return "background_per_frame and shaft_per_frame must be positive";
   if (auto e = forest.Check(); !e.empty()) return "forest: " + e;
   if (auto e = colour_gate.Check(); !e.empty()) return "colour gate: " + e;
@@ -53,46 +80,60 @@ ForcepsModel TrainForcepsModel(const ForcepsTrainingOptions& options) {
     const ForcepsTruth truth = ComputeForcepsTruth(camera, spec.scene_from_camera, ins);
     shapes.push_back({truth.left_tip_px, truth.right_tip_px, truth.joint_px, truth.shaft_point_px});
     openings.push_back(truth.opening_rad);
-    cv::Mat grey;
-    cv::cvtColor(frame.image, grey, cv::COLOR_BGR2GRAY);
-    const HogField field(grey, cv::Rect(0, 0, grey.cols, grey.rows));
     // The shaft's centre line in the image, from one jaw length behind the joint to far outside the view.
     const Eigen::Vector3d axis = (truth.shaft_point_in_camera - truth.joint_in_camera).normalized();
-    const Eigen::Vector2d shaft_from = camera.project(truth.joint_in_camera + ins.jaw_length_mm * axis);
+    const Eigen::Vector2d shaft_from_px = camera.project(truth.joint_in_camera + ins.jaw_length_mm * axis);
     const Eigen::Vector3d far = truth.joint_in_camera + 300.0 * axis;
-    const Eigen::Vector2d shaft_to = far.z() > 1 ? camera.project(far) : camera.project(truth.joint_in_camera + 60.0 * axis);
+    const Eigen::Vector2d shaft_to_px = far.z() > 1 ? camera.project(far) : camera.project(truth.joint_in_camera + 60.0 * axis);
     const double shaft_radius_px = camera.fx * ins.shaft_radius_mm / truth.joint_in_camera.z();
-    const cv::Mat gate = InstrumentColourGate(frame.image, field, options.colour_gate);
-    std::vector<std::pair<int, int>> shaft, near, grey_tissue, anywhere;
-    for (int j = field.j0(); j < field.j1(); ++j)
-      for (int i = field.i0(); i < field.i1(); ++i) {
-        const Eigen::Vector2d p(HogField::kGrid * i, HogField::kGrid * j);
-        const double d_tip = std::min((p - truth.left_tip_px).norm(), (p - truth.right_tip_px).norm());
-        const double d_joint = (p - truth.joint_px).norm();
-        const double d_line = SegmentDistance(p, truth.joint_px, shaft_to);
-        if (d_tip <= options.positive_radius_px) add(field, i, j, PartClass::kTip);
-        else if (d_joint <= options.positive_radius_px) add(field, i, j, PartClass::kJoint);
-        else if (SegmentDistance(p, shaft_from, shaft_to) <= options.positive_radius_px) shaft.emplace_back(i, j);
-        else if (d_tip > options.negative_radius_px && d_joint > options.negative_radius_px &&
-                 d_line > shaft_radius_px + options.negative_radius_px) {
-          const int x = std::clamp(static_cast<int>(p.x()), 0, grey.cols - 1), y = std::clamp(static_cast<int>(p.y()), 0, grey.rows - 1);
-          if (frame.mask.at<uchar>(y, x) != 0 || d_line < 3 * shaft_radius_px + 30) near.emplace_back(i, j);
-          else if (gate.at<uchar>(j - field.j0(), i - field.i0()) != 0) grey_tissue.emplace_back(i, j);
-          else anywhere.emplace_back(i, j);
-        } else if (d_tip > options.negative_radius_px && d_joint > options.negative_radius_px && d_line > 0.4 * shaft_radius_px &&
-                   d_line < 1.6 * shaft_radius_px) {
-          near.emplace_back(i, j);  // on the shaft's edges, where a shaft point must not be placed
+    for (int v = 0; v < options.views_per_frame; ++v) {
+      const ImageSymmetry sym{kSymmetryOrder[v]};
+      const auto map = [&](const Eigen::Vector2d& p) { return sym.Apply(p, frame.image.cols, frame.image.rows); };
+      const cv::Mat bgr = sym.Apply(frame.image), mask = sym.Apply(frame.mask);
+      const Eigen::Vector2d left_tip = map(truth.left_tip_px), right_tip = map(truth.right_tip_px), joint = map(truth.joint_px);
+      const Eigen::Vector2d shaft_from = map(shaft_from_px), shaft_to = map(shaft_to_px);
+      cv::Mat grey;
+      cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+      const HogField field(grey, cv::Rect(0, 0, grey.cols, grey.rows));
+      const cv::Mat gate = InstrumentColourGate(bgr, field, options.colour_gate);
+      std::vector<std::pair<int, int>> shaft, jaw_middle, near, grey_tissue, anywhere;
+      for (int j = field.j0(); j < field.j1(); ++j)
+        for (int i = field.i0(); i < field.i1(); ++i) {
+          const Eigen::Vector2d p(HogField::kGrid * i, HogField::kGrid * j);
+          const double d_tip = std::min((p - left_tip).norm(), (p - right_tip).norm());
+          const double d_joint = (p - joint).norm();
+          const double d_line = SegmentDistance(p, joint, shaft_to);
+          const double d_jaw = std::min(SegmentDistance(p, joint, left_tip), SegmentDistance(p, joint, right_tip));
+          if (d_tip <= options.positive_radius_px) add(field, i, j, PartClass::kTip);
+          else if (d_joint <= options.positive_radius_px) add(field, i, j, PartClass::kJoint);
+          else if (SegmentDistance(p, shaft_from, shaft_to) <= options.positive_radius_px) shaft.emplace_back(i, j);
+          else if (d_jaw <= options.positive_radius_px && d_tip > options.negative_radius_px && d_joint > options.negative_radius_px)
+            jaw_middle.emplace_back(i, j);
+          else if (d_tip > options.negative_radius_px && d_joint > options.negative_radius_px &&
+                   d_line > shaft_radius_px + options.negative_radius_px) {
+            const int x = std::clamp(static_cast<int>(p.x()), 0, grey.cols - 1), y = std::clamp(static_cast<int>(p.y()), 0, grey.rows - 1);
+            if (mask.at<uchar>(y, x) != 0 || d_line < 3 * shaft_radius_px + 30) near.emplace_back(i, j);
+            else if (gate.at<uchar>(j - field.j0(), i - field.i0()) != 0) grey_tissue.emplace_back(i, j);
+            else anywhere.emplace_back(i, j);
+          } else if (d_tip > options.negative_radius_px && d_joint > options.negative_radius_px && d_line > 0.4 * shaft_radius_px &&
+                     d_line < 1.6 * shaft_radius_px) {
+            near.emplace_back(i, j);  // on the shaft's edges, where a shaft point must not be placed
+          }
         }
-      }
-    auto pick = [&](std::vector<std::pair<int, int>>& from, int n, PartClass c) {
-      std::shuffle(from.begin(), from.end(), rng);
-      for (int k = 0; k < n && k < static_cast<int>(from.size()); ++k) add(field, from[k].first, from[k].second, c);
-    };
-    pick(shaft, options.shaft_per_frame, PartClass::kShaft);
-    const int third = options.background_per_frame / 3;
-    pick(near, third, PartClass::kBackground);
-    pick(grey_tissue, third, PartClass::kBackground);
-    pick(anywhere, options.background_per_frame - 2 * third, PartClass::kBackground);
+      auto pick = [&](std::vector<std::pair<int, int>>& from, int n, PartClass c) {
+        if (n <= 0) return;
+        std::shuffle(from.begin(), from.end(), rng);
+        for (int k = 0; k < n && k < static_cast<int>(from.size()); ++k) add(field, from[k].first, from[k].second, c);
+      };
+      // Shaft and background patches are plentiful in every view: the frame's share is spread over its views.
+      const auto share = [&](int n) { return n / options.views_per_frame + (v < n % options.views_per_frame ? 1 : 0); };
+      pick(shaft, share(options.shaft_per_frame), PartClass::kShaft);
+      pick(jaw_middle, share(options.jaw_middle_per_frame), PartClass::kBackground);
+      const int background = share(options.background_per_frame), third = background / 3;
+      pick(near, third, PartClass::kBackground);
+      pick(grey_tissue, third, PartClass::kBackground);
+      pick(anywhere, background - 2 * third, PartClass::kBackground);
+    }
   }
   const int n = static_cast<int>(labels.size());
   const cv::Mat samples(n, HogField::kFeatures, CV_32F, rows.data());

@@ -6,8 +6,10 @@
 // the joint; shaft within positive_radius_px of the shaft's centre line from one jaw length behind the joint
 // on (the shaft looks the same along its length, so any point of it is a shaft point); background farther
 // than negative_radius_px from tips, joint and the shaft's outline, half of it drawn from on and next to
-// the instrument (jaw middles, shaft edges: the hard negatives), a third from tissue that passes the colour
-// gate (wet highlights, pale fat: what the forest must reject at run time) and the rest from anywhere.
+// the instrument (shaft edges: the hard negatives), a third from tissue that passes the colour gate (wet
+// highlights, pale fat: what the forest must reject at run time) and the rest from anywhere; besides, points
+// on the jaws' centre lines far from tips and joint (the jaw middles a foreshortened tip competes with).
+// Every rendered frame is seen in several views by the image's symmetries, each a new jaw pose for the HOG.
 // Thread-safety: a ForcepsModel is immutable after training; share it between trackers freely.
 #pragma once
 #include <cstdint>
@@ -24,11 +26,20 @@ struct ForcepsTrainingOptions {
   // Rendered training frames (random poses, see RandomForcepsFrame), ~60 ms each with the forest.
   int frames = 120;
   std::uint64_t seed = 2024;
+  // Views taken of each rendered frame by the image's symmetries (flips, quarter turns; see the .cpp): the
+  // rendering is most of the training time, the views multiply the jaw poses and grid alignments the
+  // forest sees at the cost of one HOG field each. 1 to 8.
+  int views_per_frame = 4;
   double positive_radius_px = 4.0;
   double negative_radius_px = 14.0;
-  // Background patches per frame: about one per five positives keeps the classes balanced.
-  int background_per_frame = 60;
-  int shaft_per_frame = 10;
+  // Background and shaft patches per rendered frame, spread over its views: about one background patch per
+  // five positives keeps the classes balanced.
+  int background_per_frame = 120;
+  int shaft_per_frame = 16;
+  // Background patches on the jaws' centre lines, farther than negative_radius_px from tips and joint, per
+  // rendered frame: what a foreshortened jaw's tip competes with (a point half-way along the other jaw
+  // makes a pair of equal image lengths, which the length prior prefers).
+  int jaw_middle_per_frame = 16;
   PartForestOptions forest;
   ColourGateOptions colour_gate;
   ForcepsPriorsOptions priors;

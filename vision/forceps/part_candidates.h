@@ -21,12 +21,15 @@
 namespace st::vision {
 
 struct PartCandidatesOptions {
-  // Hypotheses kept per class. Two tips per instrument plus clutter; one joint; many shaft points.
-  int max_tips = 10, max_joints = 6, max_shafts = 6;
+  // Hypotheses kept per class. Two tips per instrument plus clutter (the smaller suppression radius below
+  // leaves more of it); one joint; many shaft points.
+  int max_tips = 14, max_joints = 6, max_shafts = 6;
   // Lowest forest probability worth a hypothesis: a chance-level vote over four classes is 0.25.
   float min_probability = 0.2f;
-  // Suppression radius, px: half a 12 mm jaw at 100 mm, so that the two open tips stay separate.
-  double nms_radius_px = 12.0;
+  // Suppression radius, px: above the 5 px grid step, so that one tip gives one hypothesis, and below the
+  // 6-12 px between the tips of nearly closed jaws when one of them is foreshortened (its tip then lies
+  // part-way along the other jaw), which a radius of half a jaw (12 px) merged into a closed reading.
+  double nms_radius_px = 7.0;
   // Patches whose mean gradient magnitude (levels/px) is below this are skipped: flat tissue carries no
   // part, and skipping it halves the forest's work.
   float min_energy = 3.0f;
