@@ -49,6 +49,7 @@ constexpr int kSymmetryOrder[8] = {0, 3, 4, 7, 1, 2, 5, 6};
 std::string ForcepsTrainingOptions::Check() const {
   if (frames < 4) return "frames must be at least 4";
   if (!(positive_radius_px > 0 && negative_radius_px > positive_radius_px)) return "need 0 < positive_radius_px < negative_radius_px";
+  if (!(edge_on_share >= 0 && edge_on_share <= 1)) return "edge_on_share must be in [0, 1]";
   if (views_per_frame < 1 || views_per_frame > 8) return "views_per_frame must be in [1, 8]";
   if (jaw_middle_per_frame < 0) return "jaw_middle_per_frame must not be negative";
   if (background_per_frame < 1 || shaft_per_frame < 1) return "background_per_frame and shaft_per_frame must be positive";
@@ -74,7 +75,7 @@ ForcepsModel TrainForcepsModel(const ForcepsTrainingOptions& options) {
     labels.push_back(static_cast<int>(c));
   };
   for (int f = 0; f < options.frames; ++f) {
-    const LaparoscopeFrameSpec spec = RandomForcepsFrame(rng, camera);
+    const LaparoscopeFrameSpec spec = RandomForcepsFrame(rng, camera, 30.0, options.edge_on_share);
     const LaparoscopeFrame frame = renderer.Render(spec);
     const auto& ins = spec.instruments.front();
     const ForcepsTruth truth = ComputeForcepsTruth(camera, spec.scene_from_camera, ins);

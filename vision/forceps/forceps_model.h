@@ -30,6 +30,8 @@ struct ForcepsTrainingOptions {
   // rendering is most of the training time, the views multiply the jaw poses and grid alignments the
   // forest sees at the cost of one HOG field each. 1 to 8.
   int views_per_frame = 4;
+  // Share of training frames with the jaws near edge-on (see RandomForcepsFrame).
+  double edge_on_share = 0.0;
   double positive_radius_px = 4.0;
   double negative_radius_px = 14.0;
   // Background and shaft patches per rendered frame, spread over its views: about one background patch per
@@ -39,7 +41,7 @@ struct ForcepsTrainingOptions {
   // Background patches on the jaws' centre lines, farther than negative_radius_px from tips and joint, per
   // rendered frame: what a foreshortened jaw's tip competes with (a point half-way along the other jaw
   // makes a pair of equal image lengths, which the length prior prefers).
-  int jaw_middle_per_frame = 16;
+  int jaw_middle_per_frame = 32;
   PartForestOptions forest;
   ColourGateOptions colour_gate;
   ForcepsPriorsOptions priors;

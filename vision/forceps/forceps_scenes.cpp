@@ -26,7 +26,7 @@ LaparoscopeSceneOptions ForcepsTissue(std::uint64_t seed) {
   return scene;
 }
 
-LaparoscopeFrameSpec RandomForcepsFrame(std::mt19937_64& rng, const PinholeCamera& camera, double margin_px) {
+LaparoscopeFrameSpec RandomForcepsFrame(std::mt19937_64& rng, const PinholeCamera& camera, double margin_px, double edge_on_share) {
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   ForcepsTruthOptions truth_options;
   truth_options.margin_px = margin_px;
@@ -39,6 +39,10 @@ LaparoscopeFrameSpec RandomForcepsFrame(std::mt19937_64& rng, const PinholeCamer
     const double yaw = 2 * kPi * uni(rng);
     ins.axis_in_scene = Eigen::Vector3d(std::cos(yaw), std::sin(yaw), -(0.2 + 0.7 * uni(rng))).normalized();
     ins.roll_rad = 2 * kPi * uni(rng);
+    // Roll 0 opens the jaws across the view (they open along axis x z); a quarter turn puts their plane
+    // through the optical axis.
+    if (edge_on_share > 0 && uni(rng) < edge_on_share)
+      ins.roll_rad = (uni(rng) < 0.5 ? 0.5 : -0.5) * kPi + (2 * uni(rng) - 1) * 25.0 * kPi / 180.0;
     ins.jaw_opening_rad = uni(rng) < 0.33 ? 0.08 * uni(rng) : 1.0 * uni(rng);
     spec.instruments.push_back(ins);
     spec.imaging = VideoImaging(rng());

@@ -20,8 +20,11 @@ LaparoscopeSceneOptions ForcepsTissue(std::uint64_t seed);
 
 // One grasper in a random pose with every part inside the image by margin_px: depth 55-100 mm, the shaft
 // coming from any side towards the camera, any roll, the jaws closed (a third of the time) or open up to
-// 1 rad. Blur and noise of a video laparoscope.
-LaparoscopeFrameSpec RandomForcepsFrame(std::mt19937_64& rng, const PinholeCamera& camera, double margin_px = 30.0);
+// 1 rad. Blur and noise of a video laparoscope. A share edge_on_share of the frames (0..1) rolls the jaws
+// to within 25 degrees of edge-on (the plane of the jaws holding the optical axis), where one jaw is
+// foreshortened and its tip lies over or next to the other jaw: the views the part detector finds hardest,
+// a fifth of uniformly drawn rolls.
+LaparoscopeFrameSpec RandomForcepsFrame(std::mt19937_64& rng, const PinholeCamera& camera, double margin_px = 30.0, double edge_on_share = 0.0);
 
 struct ForcepsSequenceFrame {
   LaparoscopeFrameSpec spec;
