@@ -29,11 +29,13 @@ GraspMetrics ComputeGrasps(const std::vector<std::int64_t>& t_us, const std::vec
   for (size_t k = 0; k < t_us.size(); ++k) {
     if (k > 0 && t_us[k] < t_us[k - 1]) throw std::invalid_argument("grasps: time goes backwards at sample " + std::to_string(k));
     const double g = gripper_rad[k];
-    if (state != State::kUnknown && (t_us[k] - last_t > max_gap_us || !std::isfinite(g))) {
+    // An unknown reading (a frame the tracker lost) is no evidence either way: the state holds until the
+    // known readings are farther apart than max_gap_s.
+    if (!std::isfinite(g)) continue;
+    if (state != State::kUnknown && t_us[k] - last_t > max_gap_us) {
       finish(last_t);
       state = State::kUnknown;
     }
-    if (!std::isfinite(g)) continue;
     if (g > options.open_above_rad) {
       if (state == State::kClosed) finish(t_us[k]);
       state = State::kOpen;

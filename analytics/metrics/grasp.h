@@ -3,7 +3,8 @@
 //   the jaws are closed once g < close_below_rad, open once g > open_above_rad, and keep their state in
 //   between; a grasp is a closing that follows an opening (jaws that enter closed are not grasping) and
 //   lasts until the next opening or the end of the track; grasps shorter than min_grasp_s are dropped.
-//   A gap in the signal (unknown g, or samples farther apart than max_gap_s) forgets the state.
+//   A gap in the signal (known readings farther apart than max_gap_s) forgets the state; unknown readings
+//   in between (frames the forceps tracker lost) neither keep nor break it.
 //   grasps          number of grasps, count
 //   grasp_time_s    total duration of the grasps, s
 //   mean_grasp_s    grasp_time_s / grasps, s (0 without grasps)
@@ -24,7 +25,8 @@ struct GraspOptions {
   double open_above_rad = 0.3491;
   // Shortest grasp, s: a real grasp holds for at least a few frames at 30 Hz.
   double min_grasp_s = 0.2;
-  // Longest spacing of samples, s, across which the state is kept.
+  // Longest spacing of known readings, s, across which the state is kept: a forceps tracker loses a few
+  // frames now and then, and the jaws do not grasp and let go within half a second unseen.
   double max_gap_s = 0.5;
   std::string Check() const;
 };

@@ -62,6 +62,16 @@ TEST_CASE("grasp gaps, short blips and broken input", "[analytics][metrics][gras
   CHECK(ComputeGrasps(t, g, keep_all).grasps == 2);
   std::vector<double> nan(t.size(), InstrumentSample::kUnknown);
   CHECK(ComputeGrasps(t, nan).grasps == 0);
+  // Lost frames (unknown readings) inside a closing keep it: open, three lost frames, closed for 0.5 s.
+  std::vector<std::int64_t> t_lost;
+  std::vector<double> g_lost;
+  for (int f = 0; f < 40; ++f) {
+    t_lost.push_back(static_cast<std::int64_t>(f) * 33333);
+    g_lost.push_back(f < 10 ? 0.8 : f < 13 ? InstrumentSample::kUnknown : f < 28 ? 0.05 : 0.8);
+  }
+  const GraspMetrics lost = ComputeGrasps(t_lost, g_lost);
+  REQUIRE(lost.grasps == 1);
+  CHECK(lost.grasp_time_s == Approx(15 * 0.033333).margin(1e-3));
   CHECK_THROWS_AS(ComputeGrasps({0, 1}, {0.1}), std::invalid_argument);
   CHECK_THROWS_AS(ComputeGrasps({5, 1}, {0.1, 0.1}), std::invalid_argument);
   GraspOptions bad;

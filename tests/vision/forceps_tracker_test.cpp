@@ -1,8 +1,7 @@
 // The CRF forceps tracker (vision/forceps) on rendered 640x480 laparoscope sequences with ground truth, with
 // the issue's tolerances: strict PCP at alpha 0.5 at least 90 %, jaw opening error median at most 5
-// degrees, re-acquisition within 5 frames after the instrument leaves the view and returns. The one not met
-// yet, both tips within 10 px in at least 90 % of frames, is in a hidden [!mayfail] case, with a regression
-// floor in the visible one. Speed is measured by `smart-trocar bench forceps`, not here.
+// degrees, re-acquisition within 5 frames after the instrument leaves the view and returns, both tips within
+// 10 px in at least 90 % of frames. Speed is measured by `smart-trocar bench forceps`, not here.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -116,14 +115,15 @@ TEST_CASE("forceps pose on rendered sequences: strict PCP, re-detection after a 
     CHECK(frames >= 0);
     CHECK(frames <= 5);
   }
-  // Regression floors for what is not met in full (the hidden case below holds the issue's 90 %): with this
-  // 50-frame model, trained in this case's own process as CTest runs it, both tips are within 10 px in
-  // 0.88 of the frames (0.81 before the 3D jaw model judged the readings; figures differ when another case
-  // trained a forest first: OpenCV's forest draws on a global random generator). The opening error median
-  // and the tips' re-acquisition (counted over frames with every part in view) meet the issue.
+  // The issue's figures on these two sequences: with this 50-frame model, trained in this case's own process
+  // as CTest runs it, both tips are within 10 px in 0.976 of the frames (figures differ when another case
+  // trained a forest first: OpenCV's forest draws on a global random generator), the opening error median
+  // is 1.7 degrees, and the tips' re-acquisition (counted over frames with every part in view) meets the
+  // issue. Over more sequences the tips are not yet at 90 % everywhere: `smart-trocar eval forceps --seed S`
+  // gives 0.84-0.97 on seeds 1-8 (the misses: jaws seen edge-on, one tip lying over the other jaw).
   const double tips = static_cast<double>(all.both_tips_within) / all.scored;
   WARN("forceps: both tips within 10 px " << tips << ", opening error median " << MedianOf(all.opening_error_deg) << " deg");
-  CHECK(tips >= 0.85);
+  CHECK(tips >= 0.90);
   CHECK(MedianOf(all.opening_error_deg) <= 5.0);
   REQUIRE(all.reacquisition_frames.size() == 2);
   for (int frames : all.reacquisition_frames) CHECK((frames >= 0 && frames <= 5));
@@ -135,20 +135,6 @@ TEST_CASE("forceps pose on rendered sequences: strict PCP, re-detection after a 
   ForcepsTracker tracker(Model(), options);
   const LaparoscopeRenderer renderer(options.camera, ForcepsTissue(31));
   CHECK(tracker.track(renderer.Render(LaparoscopeFrameSpec{}).image).status == ForcepsStatus::kLost);
-}
-
-// NOT MET YET with this test's model, hence [!mayfail], and hidden ([.]) so that CTest does not train the
-// model a second time for a case that cannot fail; `test_vision "[forceps]"` runs it on the same figures.
-// With this test's 50-frame model 88 % of frames have both tips within 10 px (in its own process);
-// `smart-trocar eval forceps` (120-frame model, four sequences) gives 0.930 / 0.908 / 0.916 / 0.935 on
-// seeds 1-4. The misses left are mostly views with one jaw pointing at the camera, its tip hypothesis
-// several px off or missing.
-TEST_CASE("forceps tips within 10 px in 90 % of frames", "[vision][forceps][.][!mayfail]") {
-  const ForcepsSequenceFigures& all = SequenceFigures();
-  REQUIRE(all.scored > 60);
-  const double tips = static_cast<double>(all.both_tips_within) / all.scored;
-  WARN("forceps: both tips within 10 px " << tips);
-  CHECK(tips >= 0.90);
 }
 
 TEST_CASE("forceps tracker refuses bad options and bad frames", "[vision][forceps]") {
