@@ -29,7 +29,7 @@ int EvalForcepsReal(const std::vector<std::string>& argv) {
                      "Tracks DIR/frames/*.png in name order with the CRF forceps tracker (detector trained at start-up on "
                      "rendered frames) and scores its joint against the instrument heads of the annotation XML in DIR, "
                      "as eval lap-tracking does (nearest estimate per annotation; a frame without a pose is a miss). "
-                     "Prints JSON {frames, found, annotations, within_px{10..50}, median_px, angle_median_deg, fps}.");
+                     "Prints JSON {frames, annotations, within_px{10..50}, mean_px, median_px, angle_median_deg, found, fps}.");
   args.option("data", "DIR", "folder with frames/*.png and one annotation .xml", std::nullopt, true)
       .option("fov-deg", "D", "horizontal field of view of the laparoscope, for the 3D jaw model", "70")
       .option("scale", "S", "resize the frames by S before tracking (the detector knows the rendered instrument's pixel size)", "1")
@@ -80,15 +80,8 @@ int EvalForcepsReal(const std::vector<std::string>& argv) {
     }
   }
   const st::server::LapScore score = st::server::ScoreLapTracking(truth, estimates, {10, 20, 30, 40, 50});
-  nlohmann::ordered_json out;
-  out["frames"] = score.frames;
+  nlohmann::ordered_json out = st::server::ToJson(score);
   out["found"] = found;
-  out["annotations"] = score.annotations;
-  nlohmann::ordered_json within;
-  for (const auto& [t, share] : score.within_px) within[std::to_string(t)] = share;
-  out["within_px"] = within;
-  out["median_px"] = score.median_px;
-  out["angle_median_deg"] = score.angle_median_deg;
   out["fps"] = seconds > 0 ? static_cast<double>(frames.size()) / seconds : 0.0;
   std::cout << out.dump() << "\n";
   return 0;

@@ -37,15 +37,7 @@ int EvalLapTracking(const std::vector<std::string>& argv) {
   const st::server::LapEvaluation evaluation = st::server::EvaluateLapSequence(
       args.get("data"), thresholds, debug ? std::optional<fs::path>(*debug) : std::nullopt);
   const st::server::LapScore& score = evaluation.score;
-  nlohmann::ordered_json out;
-  out["frames"] = score.frames;
-  out["annotations"] = score.annotations;
-  nlohmann::ordered_json within;
-  for (const auto& [t, share] : score.within_px) within[std::to_string(t)] = share;
-  out["within_px"] = within;
-  out["mean_px"] = score.mean_px;
-  out["median_px"] = score.median_px;
-  out["angle_median_deg"] = score.angle_median_deg;
+  nlohmann::ordered_json out = st::server::ToJson(score);
   out["fps"] = evaluation.fps;
   std::cout << out.dump() << "\n";
   return 0;

@@ -132,6 +132,19 @@ LapScore ScoreLapTracking(const LapAnnotations& annotations,
 }
 
 
+nlohmann::ordered_json ToJson(const LapScore& score) {
+  nlohmann::ordered_json out;
+  out["frames"] = score.frames;
+  out["annotations"] = score.annotations;
+  nlohmann::ordered_json within;
+  for (const auto& [t, share] : score.within_px) within[std::to_string(t)] = share;
+  out["within_px"] = within;
+  out["mean_px"] = score.mean_px;
+  out["median_px"] = score.median_px;
+  out["angle_median_deg"] = score.angle_median_deg;
+  return out;
+}
+
 LapSequence ListLapSequence(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(dir / "frames")) throw std::invalid_argument("no frames/ folder in " + dir.string());

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace st::server {
 
 struct LapToolAnnotation {
@@ -58,6 +60,10 @@ struct LapScore {
   std::vector<double> errors_px;                 // per annotation, +inf for a miss
   std::vector<double> angle_errors_deg;          // per annotation, NaN for a miss
 };
+
+// The score as the eval commands print it: {frames, annotations, within_px{threshold: share}, mean_px,
+// median_px, angle_median_deg}.
+nlohmann::ordered_json ToJson(const LapScore& score);
 
 // Tracks DIR/frames/*.png in name order with the monocular Frangi tracker (default options; each
 // annotation, which marks the instrument's head, is matched to the tracker's head_px, else its tip) and scores
