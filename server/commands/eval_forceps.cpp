@@ -47,6 +47,8 @@ int EvalForceps(const std::vector<std::string>& argv) {
   args.option("sequences", "N", "sequences", "4").option("frames", "N", "frames per sequence (30 Hz)", "240")
       .option("train-frames", "N", "rendered training frames", "120").option("seed", "S", "sequence seed", "1")
       .option("draw", "DIR", "write annotated PNGs here").option("draw-every", "N", "draw every Nth frame", "40")
+      .option("appearance", "A", "the sequences' instrument: toy, maryland or random (one drawn per sequence)", "toy")
+      .option("train-appearance", "T", "training instruments: toy, or random (domain randomisation, forceps_model.h)", "toy")
       .flag("per-frame", "print one line per frame to stderr (errors, region, confidence)");
   args.parse(argv);
   const int sequences = static_cast<int>(args.get_int("sequences")), frames = static_cast<int>(args.get_int("frames"));
@@ -58,6 +60,9 @@ int EvalForceps(const std::vector<std::string>& argv) {
   cv::setNumThreads(1);
   st::vision::ForcepsTrainingOptions training;
   training.frames = static_cast<int>(args.get_int("train-frames"));
+  const std::string train_appearance = args.get("train-appearance");
+  if (train_appearance != "toy" && train_appearance != "random") throw st::cli::UsageError("--train-appearance must be toy or random");
+  training.randomise_instrument = train_appearance == "random";
   const double t0 = st::vision::ThreadCpuMs();
   auto model = std::make_shared<const st::vision::ForcepsModel>(st::vision::TrainForcepsModel(training));
   const double train_ms = st::vision::ThreadCpuMs() - t0;
@@ -70,7 +75,9 @@ int EvalForceps(const std::vector<std::string>& argv) {
   const auto seed = static_cast<std::uint64_t>(args.get_int("seed"));
   for (int s = 0; s < sequences; ++s) {
     const st::vision::LaparoscopeRenderer renderer(options.camera, st::vision::ForcepsTissue(seed * 100 + static_cast<std::uint64_t>(s) + 7));
-    const auto seq = st::vision::ForcepsSequence(seed * 100 + static_cast<std::uint64_t>(s), options.camera, frames, frames / 2);
+    const std::uint64_t sequence_seed = seed * 100 + static_cast<std::uint64_t>(s);
+    const auto seq = st::vision::ForcepsSequence(sequence_seed, options.camera, frames, frames / 2,
+                                                 st::vision::ForcepsAppearance(args.get("appearance"), sequence_seed));
     const auto fig = st::vision::RunForcepsSequence(renderer, seq, tracker, [&](int f, const st::vision::LaparoscopeFrame& frame,
                                                                                const st::vision::ForcepsPose& pose, const st::vision::ForcepsFrameScore& score) {
       st::vision::TipEvidence tip_evidence;

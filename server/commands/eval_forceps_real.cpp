@@ -25,7 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 int EvalForcepsReal(const std::vector<std::string>& argv) {
-  st::cli::Args args("smart-trocar eval forceps-real --data DIR [--fov-deg D] [--draw OUT]",
+  st::cli::Args args("smart-trocar eval forceps-real --data DIR [--fov-deg D] [--scale S] [--train-appearance toy|random] [--draw OUT]",
                      "Tracks DIR/frames/*.png in name order with the CRF forceps tracker (detector trained at start-up on "
                      "rendered frames) and scores its joint against the instrument heads of the annotation XML in DIR, "
                      "as eval lap-tracking does (nearest estimate per annotation; a frame without a pose is a miss). "
@@ -33,7 +33,10 @@ int EvalForcepsReal(const std::vector<std::string>& argv) {
   args.option("data", "DIR", "folder with frames/*.png and one annotation .xml", std::nullopt, true)
       .option("fov-deg", "D", "horizontal field of view of the laparoscope, for the 3D jaw model", "70")
       .option("scale", "S", "resize the frames by S before tracking (the detector knows the rendered instrument's pixel size)", "1")
-      .option("draw", "OUT", "write every frame with the pose drawn as PNG");
+      .option("train-appearance", "T", "training instruments: toy, or random (domain randomisation, forceps_model.h)", "toy")
+      .option("max-red-minus-green", "L", "colour gate of the part hypotheses, 8-bit levels (<= 0 off; see part_candidates.h)", "28")
+      .option("draw", "OUT", "write every frame with the pose drawn as PNG")
+      .flag("per-frame", "print one line per frame to stderr (status, joint, distance to the nearest annotated head)");
   args.parse(argv);
   const fs::path dir = args.get("data");
   const double fov_deg = args.get_double("fov-deg");
@@ -54,9 +57,14 @@ int EvalForcepsReal(const std::vector<std::string>& argv) {
     return image;
   };
   const cv::Mat first = read(frames.front());
-  auto model = std::make_shared<const st::vision::ForcepsModel>(st::vision::TrainForcepsModel({}));
+  const std::string train_appearance = args.get("train-appearance");
+  if (train_appearance != "toy" && train_appearance != "random") throw st::cli::UsageError("--train-appearance must be toy or random");
+  st::vision::ForcepsTrainingOptions training;
+  training.randomise_instrument = train_appearance == "random";
+  auto model = std::make_shared<const st::vision::ForcepsModel>(st::vision::TrainForcepsModel(training));
   st::vision::ForcepsTrackerOptions options;
   options.camera = st::vision::PinholeCamera::FromFieldOfView(first.cols, first.rows, fov_deg * M_PI / 180.0);
+  options.colour_gate.max_red_minus_green = args.get_double("max-red-minus-green");
   st::vision::ForcepsTracker tracker(model, options);
   std::map<long long, std::vector<st::server::LapEstimate>> estimates;
   double seconds = 0;
@@ -72,6 +80,18 @@ int EvalForcepsReal(const std::vector<std::string>& argv) {
       ++found;
       const Eigen::Vector2d d = (pose.parts.shaft - pose.parts.joint).normalized();
       list.push_back({pose.parts.joint.x() / scale, pose.parts.joint.y() / scale, d.x(), d.y()});
+    }
+    if (args.is_set("per-frame")) {
+      double nearest = -1;
+      const auto heads = truth.find(st::server::LapFrameNumber(file));
+      if (heads != truth.end() && pose.status == st::vision::ForcepsStatus::kOk)
+        for (const auto& h : heads->second) {
+          const double d = std::hypot(pose.parts.joint.x() / scale - h.col, pose.parts.joint.y() / scale - h.row);
+          if (nearest < 0 || d < nearest) nearest = d;
+        }
+      std::cerr << file.stem().string() << (pose.status == st::vision::ForcepsStatus::kOk ? " ok" : " lost") << " joint "
+                << pose.parts.joint.x() / scale << " " << pose.parts.joint.y() / scale << " head_px " << nearest << " conf " << pose.confidence
+                << " tips " << pose.tip_hypotheses.size() << "\n";
     }
     if (draw) {
       cv::Mat out = image.clone();

@@ -56,6 +56,7 @@ std::string ForcepsTrainingOptions::Check() const {
   if (auto e = forest.Check(); !e.empty()) return "forest: " + e;
   if (auto e = colour_gate.Check(); !e.empty()) return "colour gate: " + e;
   if (auto e = priors.Check(); !e.empty()) return "priors: " + e;
+  if (auto e = randomisation.Check(); !e.empty()) return "randomisation: " + e;
   return "";
 }
 
@@ -75,7 +76,9 @@ ForcepsModel TrainForcepsModel(const ForcepsTrainingOptions& options) {
     labels.push_back(static_cast<int>(c));
   };
   for (int f = 0; f < options.frames; ++f) {
-    const LaparoscopeFrameSpec spec = RandomForcepsFrame(rng, camera, 30.0, options.edge_on_share);
+    const LaparoscopeFrameSpec spec = options.randomise_instrument
+                                          ? RandomForcepsFrame(rng, camera, 30.0, options.edge_on_share, options.randomisation)
+                                          : RandomForcepsFrame(rng, camera, 30.0, options.edge_on_share);
     const LaparoscopeFrame frame = renderer.Render(spec);
     const auto& ins = spec.instruments.front();
     const ForcepsTruth truth = ComputeForcepsTruth(camera, spec.scene_from_camera, ins);

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "vision/forceps/forceps_priors.h"
+#include "vision/forceps/forceps_scenes.h"
 #include "vision/forceps/part_candidates.h"
 #include "vision/forceps/part_forest.h"
 
@@ -32,6 +33,12 @@ struct ForcepsTrainingOptions {
   int views_per_frame = 4;
   // Share of training frames with the jaws near edge-on (see RandomForcepsFrame).
   double edge_on_share = 0.0;
+  // Domain randomisation: every training frame draws its instrument's jaw length, shaft radius and
+  // appearance and the camera's blur, noise, gain and compression from `randomisation`
+  // (forceps_scenes.h), so that the forest carries over to instruments other than the renderer's toy
+  // grasper. Off: every frame shows the toy grasper through the standard video imaging.
+  bool randomise_instrument = false;
+  InstrumentRandomisation randomisation;
   double positive_radius_px = 4.0;
   double negative_radius_px = 14.0;
   // Background and shaft patches per rendered frame, spread over its views: about one background patch per

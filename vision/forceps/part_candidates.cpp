@@ -14,9 +14,49 @@ std::string PartCandidatesOptions::Check() const {
   return "";
 }
 
+std::string DeadBorderOptions::Check() const {
+  if (max_level < 0 || max_level > 254) return "dead border max_level must be in [0, 254]";
+  if (!(line_share > 0.5 && line_share <= 1)) return "dead border line_share must be in (0.5, 1]";
+  if (!(max_side_share > 0 && max_side_share < 0.5)) return "dead border max_side_share must be in (0, 0.5)";
+  return "";
+}
+
 std::string ColourGateOptions::Check() const {
   if (!(max_red_minus_green < 256)) return "max_red_minus_green must be below 256";
+  if (auto e = dead_border.Check(); !e.empty()) return e;
   return "";
+}
+
+cv::Rect VideoContentRect(const cv::Mat& bgr, const DeadBorderOptions& options) {
+  if (auto e = options.Check(); !e.empty()) throw std::invalid_argument(e);
+  if (bgr.empty() || bgr.type() != CV_8UC3) throw std::invalid_argument("video content: the image must be 8-bit BGR");
+  const cv::Rect full(0, 0, bgr.cols, bgr.rows);
+  if (!options.enabled) return full;
+  const auto dark = [&](int x, int y) {
+    const uchar* p = bgr.ptr<uchar>(y) + 3 * x;
+    return p[0] <= options.max_level && p[1] <= options.max_level && p[2] <= options.max_level;
+  };
+  // A column (vertical) or row line is dead when line_share of its pixels are dark.
+  const auto dead_column = [&](int x) {
+    int n = 0;
+    for (int y = 0; y < bgr.rows; ++y) n += dark(x, y) ? 1 : 0;
+    return n >= options.line_share * bgr.rows;
+  };
+  const auto dead_row = [&](int y) {
+    int n = 0;
+    for (int x = 0; x < bgr.cols; ++x) n += dark(x, y) ? 1 : 0;
+    return n >= options.line_share * bgr.cols;
+  };
+  const int max_x = static_cast<int>(options.max_side_share * bgr.cols), max_y = static_cast<int>(options.max_side_share * bgr.rows);
+  int left = 0, right = 0, top = 0, bottom = 0;
+  while (left < max_x && dead_column(left)) ++left;
+  while (right < max_x && dead_column(bgr.cols - 1 - right)) ++right;
+  while (top < max_y && dead_row(top)) ++top;
+  while (bottom < max_y && dead_row(bgr.rows - 1 - bottom)) ++bottom;
+  // The band's edge is blurred by the capture's filtering over a pixel or two: one more line of margin.
+  const auto margin = [](int n) { return n > 0 ? n + 1 : 0; };
+  left = margin(left), right = margin(right), top = margin(top), bottom = margin(bottom);
+  return cv::Rect(left, top, bgr.cols - left - right, bgr.rows - top - bottom) & full;
 }
 
 cv::Mat InstrumentColourGate(const cv::Mat& bgr, const HogField& field, const ColourGateOptions& options) {
@@ -24,10 +64,24 @@ cv::Mat InstrumentColourGate(const cv::Mat& bgr, const HogField& field, const Co
   if (bgr.empty() || bgr.type() != CV_8UC3) throw std::invalid_argument("colour gate: the image must be 8-bit BGR");
   const int w = field.i1() - field.i0(), h = field.j1() - field.j0();
   cv::Mat gate(h, w, CV_8U, cv::Scalar(255));
+  const cv::Rect content = VideoContentRect(bgr, options.dead_border);
+  if (content.width < bgr.cols || content.height < bgr.rows) {
+    // A patch covers [x - 25, x + 25) x [y - 25, y + 25); a side of the image without a band keeps the HOG
+    // field's replicated edge and all its centres.
+    const int half = HogField::kPatch / 2;
+    const int x0 = content.x > 0 ? content.x + half : 0, y0 = content.y > 0 ? content.y + half : 0;
+    const int x1 = content.br().x < bgr.cols ? content.br().x - half : bgr.cols, y1 = content.br().y < bgr.rows ? content.br().y - half : bgr.rows;
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        const int x = HogField::kGrid * (i + field.i0()), y = HogField::kGrid * (j + field.j0());
+        if (x < x0 || x > x1 || y < y0 || y > y1) gate.at<uchar>(j, i) = 0;
+      }
+  }
   if (options.max_red_minus_green <= 0) return gate;
   const int limit = static_cast<int>(options.max_red_minus_green * 25);
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i) {
+      if (gate.at<uchar>(j, i) == 0) continue;
       const int x = HogField::kGrid * (i + field.i0()), y = HogField::kGrid * (j + field.j0());
       int sum = 0;
       for (int dy = -2; dy <= 2; ++dy) {

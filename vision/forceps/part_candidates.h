@@ -36,10 +36,34 @@ struct PartCandidatesOptions {
   std::string Check() const;
 };
 
+// The dead border of real video: captured laparoscope frames often carry a band of video black along their
+// sides (the grabber's blanking, a letterbox), whose step to the lit image the forest reads as an
+// instrument's edge. A side's band is the run of whole image lines (columns for the left and right sides,
+// rows for top and bottom) of which at least line_share of the pixels have every channel at or below
+// max_level; rendered frames, lit to their edges, have none.
+struct DeadBorderOptions {
+  bool enabled = true;
+  // Video black (BT.601 level 16) plus an analogue capture's pedestal and noise: black bands of real
+  // captures read 16-40; lit tissue and an instrument's lit middle stay above it. 8-bit levels.
+  int max_level = 48;
+  // A line of the band is dark almost throughout; a black shaft or a shadow darkens a part of a line only.
+  double line_share = 0.9;
+  // At most this share of the image's width (height) per side: beyond it the frame is dark, not framed.
+  double max_side_share = 0.25;
+  std::string Check() const;
+};
+
+// The rectangle of live content in an 8-bit BGR image (the whole image when it has no dead border).
+cv::Rect VideoContentRect(const cv::Mat& bgr, const DeadBorderOptions& options = {});
+
 struct ColourGateOptions {
   // Largest mean R - G (8-bit levels) over the 5x5 px around a patch centre for it to be evaluated; <= 0
   // disables the gate. Half-way between a steel or black instrument (0-10) and fat, the palest tissue (45).
   double max_red_minus_green = 28.0;
+  // Patch centres whose 50x50 px patch overlaps the image's dead border (VideoContentRect) are not
+  // evaluated: their HOG holds the border's step, which no rendered training patch had (the HOG field
+  // replicates the image beyond its edges instead). Applies also when the colour test is disabled.
+  DeadBorderOptions dead_border;
   std::string Check() const;
 };
 

@@ -34,9 +34,14 @@ struct Hit {
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
 };
 
-// Ray o + t d (|d| = 1) against the capsule of segment p0-p1 and radius rho; fp_per_t: the pixel's
-// footprint per unit distance.
-Hit Capsule(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double rho, double fp_per_t) {
+// Ray o + t d (|d| = 1) against the capsule of segment p0-p1 whose radius runs linearly from rho0 at p0 to
+// rho1 at p1; fp_per_t: the pixel's footprint per unit distance. A tapered capsule is approximated: the
+// coverage compares the ray's closest approach to the segment, at S(s), with the radius there,
+// rho0 + (rho1 - rho0) s, rather than with the distance to the cone's surface (which the closest point on
+// a slanted surface would give); for the tapers of instrument parts (radius changing by under a third of
+// the length) the silhouette moves by a small share of a pixel. Equal radii give the exact capsule.
+Hit Capsule(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double rho0, double rho1,
+            double fp_per_t) {
   const Eigen::Vector3d e = p1 - p0, w = o - p0;
   const double a = 1.0, b = d.dot(e), c = e.dot(e), dd = d.dot(w), ee = e.dot(w);
   const double den = a * c - b * b;
@@ -55,6 +60,7 @@ Hit Capsule(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vec
   if (t <= 0) return h;
   const Eigen::Vector3d q = p0 + s * e, l = o + t * d;
   const double dist = (l - q).norm();
+  const double rho = rho0 + (rho1 - rho0) * s;
   const double fp = std::max(1e-6, t * fp_per_t);
   h.coverage = std::clamp((rho - dist) / fp + 0.5, 0.0, 1.0);
   if (h.coverage <= 0) return h;
@@ -67,12 +73,48 @@ Hit Capsule(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vec
 
 }  // namespace
 
+std::string InstrumentAppearance::Check() const {
+  const auto level = [](double v) { return v >= 0 && v <= 255; };
+  const auto tint = [](const Eigen::Vector3d& t) { return t.allFinite() && t.minCoeff() >= 0 && t.maxCoeff() <= 2; };
+  if (!level(shaft_level) || !level(clevis_level) || !level(jaw_level)) return "appearance levels must be in [0, 255]";
+  if (!tint(shaft_tint_bgr) || !tint(steel_tint_bgr)) return "appearance tints must be in [0, 2]";
+  if (!(shaft_specular >= 0 && shaft_specular <= 3 && jaw_specular >= 0 && jaw_specular <= 3)) return "appearance speculars must be in [0, 3]";
+  if (!(clevis_length_mm >= 0 && clevis_length_mm < 30)) return "clevis_length_mm must be in [0, 30)";
+  const auto share = [](double r) { return r > 0.02 && r <= 1.5; };
+  if (!share(clevis_radius_at_shaft) || !share(clevis_radius_at_joint) || !share(jaw_radius_at_joint) || !share(jaw_radius_at_tip))
+    return "appearance radius shares must be in (0.02, 1.5]";
+  return "";
+}
+
+InstrumentAppearance ToyGrasperAppearance() { return InstrumentAppearance{}; }
+
+// Read off data/lap-tool-tracking/frames/001200.png: the shaft's lit middle at B, G, R ~ 87, 79, 69 (the
+// renderer shows level x 1.5 there: ~52 with a blue tint); the clevis, ~0.85 of the shaft's width where it
+// leaves the shaft and ~0.55 at the pivot, about 0.7 as long as the jaws; clevis and jaws at 90-140 levels,
+// duller than the toy's polished jaws, and pink with the tissue they mirror (R / G up to ~1.4).
+InstrumentAppearance MarylandDissectorAppearance() {
+  InstrumentAppearance a;
+  a.shaft_level = 52.0;
+  a.shaft_tint_bgr = Eigen::Vector3d(1.12, 1.0, 0.88);
+  a.shaft_specular = 0.35;
+  a.clevis_length_mm = 8.0;
+  a.clevis_radius_at_shaft = 0.85;
+  a.clevis_radius_at_joint = 0.55;
+  a.clevis_level = 90.0;
+  a.jaw_radius_at_joint = 0.45;
+  a.jaw_radius_at_tip = 0.15;
+  a.jaw_level = 85.0;
+  a.jaw_specular = 0.7;
+  a.steel_tint_bgr = Eigen::Vector3d(1.0, 1.0, 1.2);
+  return a;
+}
+
 std::string LaparoscopeInstrument::Check() const {
   if (!tip_in_scene.allFinite() || !axis_in_scene.allFinite() || axis_in_scene.norm() < 1e-9) return "tip and axis must be finite, axis non-zero";
   if (!(shaft_radius_mm > 0.2 && shaft_radius_mm < 10)) return "shaft_radius_mm must be in (0.2, 10)";
   if (!(jaw_length_mm > 1 && jaw_length_mm < 40)) return "jaw_length_mm must be in (1, 40)";
   if (!(jaw_opening_rad >= 0 && jaw_opening_rad < 1.6)) return "jaw_opening_rad must be in [0, 1.6)";
-  return "";
+  return appearance.Check();
 }
 
 std::string TissueDent::Check() const {
@@ -179,23 +221,32 @@ LaparoscopeFrame LaparoscopeRenderer::Render(const LaparoscopeFrameSpec& spec) c
 
   struct Part {
     Eigen::Vector3d p0, p1;
-    double rho;
+    double rho0, rho1;  // radius at p0 and at p1, mm
     int instrument;
-    bool jaw;
+    double level, specular;
+    Eigen::Vector3d tint_bgr;
   };
   std::vector<Part> parts;
   for (size_t k = 0; k < spec.instruments.size(); ++k) {
     const auto& ins = spec.instruments[k];
+    const InstrumentAppearance& look = ins.appearance;
+    const double r = ins.shaft_radius_mm;
     const Eigen::Vector3d a = ins.axis_in_scene.normalized();
     Eigen::Vector3d side = a.cross(Eigen::Vector3d::UnitZ());
     if (side.norm() < 1e-6) side = a.cross(Eigen::Vector3d::UnitX());
     side.normalize();
     const Eigen::Vector3d jaw_dir = Eigen::AngleAxisd(ins.roll_rad, a) * side;
     const Eigen::Vector3d joint = ins.tip_in_scene + ins.jaw_length_mm * std::cos(0.5 * ins.jaw_opening_rad) * a;
-    parts.push_back({joint, joint + 400.0 * a, ins.shaft_radius_mm, static_cast<int>(k), false});
+    // The shaft starts behind the clevis (at the joint without one); its far end lies outside any view.
+    const Eigen::Vector3d shaft_end = joint + look.clevis_length_mm * a;
+    parts.push_back({shaft_end, joint + 400.0 * a, r, r, static_cast<int>(k), look.shaft_level, look.shaft_specular, look.shaft_tint_bgr});
+    if (look.clevis_length_mm > 0)
+      parts.push_back({joint, shaft_end, look.clevis_radius_at_joint * r, look.clevis_radius_at_shaft * r, static_cast<int>(k), look.clevis_level,
+                       look.jaw_specular, look.steel_tint_bgr});
     for (int sgn : {-1, 1}) {
       const Eigen::Vector3d jaw_tip = ins.tip_in_scene + sgn * ins.jaw_length_mm * std::sin(0.5 * ins.jaw_opening_rad) * jaw_dir;
-      parts.push_back({joint, jaw_tip, 0.45 * ins.shaft_radius_mm, static_cast<int>(k), true});
+      parts.push_back({joint, jaw_tip, look.jaw_radius_at_joint * r, look.jaw_radius_at_tip * r, static_cast<int>(k), look.jaw_level,
+                       look.jaw_specular, look.steel_tint_bgr});
     }
     LaparoscopeInstrumentTruth t;
     t.tip_in_camera = camera_from_scene * ins.tip_in_scene;
@@ -266,13 +317,12 @@ LaparoscopeFrame LaparoscopeRenderer::Render(const LaparoscopeFrameSpec& spec) c
       int owner = -1;
       double best_t = t_tissue;
       for (const auto& part : parts) {
-        const Hit hit = Capsule(o, d, part.p0, part.p1, part.rho, fp_per_t);
+        const Hit hit = Capsule(o, d, part.p0, part.p1, part.rho0, part.rho1, fp_per_t);
         if (hit.coverage <= 0 || hit.t > best_t + 1e-9) continue;
         const double facing = std::abs(hit.normal.dot(d));
-        const double metal = part.jaw ? 150.0 : 45.0;  // steel jaws, black-coated shaft
-        const double shade = metal * (0.35 + 0.65 * facing) + 200.0 * std::pow(facing, 30.0) * (part.jaw ? 1.0 : 0.6);
+        const double shade = part.level * (0.35 + 0.65 * facing) + 200.0 * std::pow(facing, 30.0) * part.specular;
         const double light = std::min(1.5, (ref_mm * ref_mm) / (hit.t * hit.t));
-        for (int k = 0; k < 3; ++k) col[k] = col[k] * (1 - hit.coverage) + std::min(255.0, shade * light * (k == 0 ? 1.02 : 1.0)) * hit.coverage;
+        for (int k = 0; k < 3; ++k) col[k] = col[k] * (1 - hit.coverage) + std::min(255.0, shade * light * part.tint_bgr[k]) * hit.coverage;
         if (hit.coverage >= 0.5) {
           owner = part.instrument;
           best_t = hit.t;

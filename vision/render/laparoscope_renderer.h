@@ -1,12 +1,13 @@
 // Renders laparoscope frames: tissue with vessels, fat, blood and wet specular highlights, smoke haze, and
-// one to three instruments (a shaft with two jaws, as capsules) with known 3D pose, mono or as a stereo
-// pair with a given baseline, with ground-truth tips, axes and masks.
+// one to three instruments (a shaft, an optional steel clevis and two jaws, as capsules whose radius may
+// taper along their segment) with known 3D pose and an appearance, mono or as a stereo pair with a given
+// baseline, with ground-truth tips, axes and masks.
 //
 // Scene frame: the left (or only) camera's frame at the scene's reference pose. The tissue is the plane
 // through tissue_point with normal tissue_normal, textured in its own (e1, e2) basis. Each pixel's ray
 // (precomputed through the camera model, as in the trocar renderer) is intersected with the plane and
 // with every capsule (closest approach between the ray and the capsule's segment); edge coverage comes
-// from that distance against the pixel's footprint, so silhouettes are anti-aliased.
+// from that distance against the local radius and the pixel's footprint, so silhouettes are anti-aliased.
 //
 // Thread-safety: a LaparoscopeRenderer is immutable after construction; Render() is const.
 #pragma once
@@ -23,6 +24,42 @@
 
 namespace st::vision {
 
+// How an instrument looks: the default is the renderer's toy grasper (black-coated shaft ending at the
+// jaws' joint, steel jaws of constant radius), whose frames every figure of the project was measured on;
+// the other values let the detector be trained and tested on instruments that look otherwise (a real
+// Maryland dissector: dark blue-grey shaft, a steel clevis tapering to the jaws' pivot, slim jaws tapering
+// to their tips). Levels are 8-bit grey before the light's fall-off and the surface's facing: a part shows
+// level x (0.35 + 0.65 cos) x light, light up to 1.5 at working distance, plus a highlight of
+// 200 x specular x cos^30 (cos: between the surface normal and the ray, the light being at the lens).
+struct InstrumentAppearance {
+  // Shaft: black-coated 45 (real shafts are dark grey to blue-grey, 40-70); tint multiplies (B, G, R),
+  // 1.02 blue the cool cast of a black coating under a xenon light; specular 0.6 of steel's, a matt coating.
+  double shaft_level = 45.0;
+  Eigen::Vector3d shaft_tint_bgr = Eigen::Vector3d(1.02, 1.0, 1.0);
+  double shaft_specular = 0.6;
+  // Clevis: the steel section between the shaft's end and the jaws' pivot (the joint), mm along the axis;
+  // 0, the toy grasper's shaft running to the joint, turns it off. Radii are shares of the shaft radius at
+  // its shaft end and at the joint (a real clevis narrows from ~0.9 to ~0.6 of the shaft).
+  double clevis_length_mm = 0.0;
+  double clevis_radius_at_shaft = 0.9, clevis_radius_at_joint = 0.6;
+  double clevis_level = 150.0;
+  // Jaws: radius as a share of the shaft radius at the joint and at the tip, linear in between (the toy's
+  // 0.45 all along; a dissector's jaws taper to ~0.15 at the tip); steel level and specular strength.
+  double jaw_radius_at_joint = 0.45, jaw_radius_at_tip = 0.45;
+  double jaw_level = 150.0;
+  double jaw_specular = 1.0;
+  // Steel tint (clevis and jaws), (B, G, R): the same cool cast as the shaft's.
+  Eigen::Vector3d steel_tint_bgr = Eigen::Vector3d(1.02, 1.0, 1.0);
+  std::string Check() const;
+};
+
+// The toy grasper every rendered figure was measured with (the default appearance).
+InstrumentAppearance ToyGrasperAppearance();
+// A Maryland-type dissector as in the real sequence's frames (data/lap-tool-tracking): blue-grey shaft, an
+// 8 mm steel clevis, slim jaws tapering to a third of their width at the joint, dull steel tinted by the
+// tissue it mirrors.
+InstrumentAppearance MarylandDissectorAppearance();
+
 struct LaparoscopeInstrument {
   Eigen::Vector3d tip_in_scene = Eigen::Vector3d(0, 0, 70);       // midpoint of the jaw tips, mm
   Eigen::Vector3d axis_in_scene = Eigen::Vector3d(0.5, -0.3, -0.8);  // from the tip towards the shaft's entry (normalised on use)
@@ -30,6 +67,7 @@ struct LaparoscopeInstrument {
   double jaw_length_mm = 12.0;
   double jaw_opening_rad = 0.35;  // full angle between the jaws
   double roll_rad = 0.0;          // plane of the jaws about the axis
+  InstrumentAppearance appearance;
   std::string Check() const;
 };
 
