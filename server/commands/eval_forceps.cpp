@@ -49,6 +49,7 @@ int EvalForceps(const std::vector<std::string>& argv) {
       .option("draw", "DIR", "write annotated PNGs here").option("draw-every", "N", "draw every Nth frame", "40")
       .option("appearance", "A", "the sequences' instrument: toy, maryland or random (one drawn per sequence)", "toy")
       .option("train-appearance", "T", "training instruments: toy, or random (domain randomisation, forceps_model.h)", "toy")
+      .option("max-red-minus-green", "L", "colour gate of the part hypotheses, 8-bit levels (<= 0 off; see part_candidates.h)", "28")
       .flag("per-frame", "print one line per frame to stderr (errors, region, confidence)");
   args.parse(argv);
   const int sequences = static_cast<int>(args.get_int("sequences")), frames = static_cast<int>(args.get_int("frames"));
@@ -68,6 +69,7 @@ int EvalForceps(const std::vector<std::string>& argv) {
   const double train_ms = st::vision::ThreadCpuMs() - t0;
   st::vision::ForcepsTrackerOptions options;
   options.camera = st::vision::ForcepsCamera();
+  options.colour_gate.max_red_minus_green = args.get_double("max-red-minus-green");
   st::vision::ForcepsTracker tracker(model, options);
   st::vision::ForcepsSequenceFigures all;
   st::vision::TipEvidenceFigures evidence;

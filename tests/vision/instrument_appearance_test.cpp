@@ -150,3 +150,39 @@ TEST_CASE("dead border: a black video band is found and its patches gated; rende
   off.dead_border.enabled = false;
   CHECK(cv::countNonZero(InstrumentColourGate(framed, field, off)) == (field.i1() - field.i0()) * (field.j1() - field.j0()));
 }
+
+TEST_CASE("colour gate: open at a tapered jaw's tip of tinted steel, shut on the tissue", "[vision][forceps]") {
+  const PinholeCamera camera = ForcepsCamera();
+  const LaparoscopeRenderer renderer(camera, ForcepsTissue(5));
+  LaparoscopeFrameSpec spec = OneInstrument(MarylandDissectorAppearance());
+  spec.instruments[0].jaw_opening_rad = 0.8;
+  spec.imaging.blur_sigma_px = 0.7;
+  spec.imaging.noise_sigma = 3.0;
+  const LaparoscopeFrame f = renderer.Render(spec);
+  const ForcepsTruth t = ComputeForcepsTruth(camera, spec.scene_from_camera, spec.instruments[0]);
+  cv::Mat grey;
+  cv::cvtColor(f.image, grey, cv::COLOR_BGR2GRAY);
+  const HogField field(grey, cv::Rect(0, 0, grey.cols, grey.rows));
+  const cv::Mat gate = InstrumentColourGate(f.image, field);
+  for (const Eigen::Vector2d& tip : {t.left_tip_px, t.right_tip_px}) {
+    // Some grid point within one grid step of the tip is evaluated.
+    bool open = false;
+    for (int j = field.j0(); j < field.j1(); ++j)
+      for (int i = field.i0(); i < field.i1(); ++i)
+        if ((Eigen::Vector2d(HogField::kGrid * i, HogField::kGrid * j) - tip).norm() <= HogField::kGrid && gate.at<uchar>(j - field.j0(), i - field.i0()))
+          open = true;
+    CHECK(open);
+  }
+  cv::Mat near;
+  cv::dilate(f.mask > 0, near, cv::Mat::ones(15, 15, CV_8U));
+  int tissue = 0, tissue_open = 0;
+  for (int j = field.j0(); j < field.j1(); ++j)
+    for (int i = field.i0(); i < field.i1(); ++i) {
+      const int x = std::min(HogField::kGrid * i, grey.cols - 1), y = std::min(HogField::kGrid * j, grey.rows - 1);
+      if (near.at<uchar>(y, x)) continue;
+      ++tissue;
+      tissue_open += gate.at<uchar>(j - field.j0(), i - field.i0()) ? 1 : 0;
+    }
+  // The tissue's wet highlights are white and pass by design (a few per cent of the tissue).
+  CHECK(tissue_open < 0.1 * tissue);
+}

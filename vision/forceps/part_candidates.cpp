@@ -1,6 +1,7 @@
 #include "vision/forceps/part_candidates.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 
@@ -78,20 +79,20 @@ cv::Mat InstrumentColourGate(const cv::Mat& bgr, const HogField& field, const Co
       }
   }
   if (options.max_red_minus_green <= 0) return gate;
-  const int limit = static_cast<int>(options.max_red_minus_green * 25);
+  const int limit = static_cast<int>(std::floor(options.max_red_minus_green));
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i) {
       if (gate.at<uchar>(j, i) == 0) continue;
       const int x = HogField::kGrid * (i + field.i0()), y = HogField::kGrid * (j + field.j0());
-      int sum = 0;
+      int least = 1 << 20;
       for (int dy = -2; dy <= 2; ++dy) {
         const uchar* row = bgr.ptr<uchar>(std::clamp(y + dy, 0, bgr.rows - 1));
         for (int dx = -2; dx <= 2; ++dx) {
           const int u = std::clamp(x + dx, 0, bgr.cols - 1);
-          sum += static_cast<int>(row[3 * u + 2]) - static_cast<int>(row[3 * u + 1]);
+          least = std::min(least, static_cast<int>(row[3 * u + 2]) - static_cast<int>(row[3 * u + 1]));
         }
       }
-      gate.at<uchar>(j, i) = sum <= limit ? 255 : 0;
+      gate.at<uchar>(j, i) = least <= limit ? 255 : 0;
     }
   return gate;
 }

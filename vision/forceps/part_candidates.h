@@ -57,8 +57,11 @@ struct DeadBorderOptions {
 cv::Rect VideoContentRect(const cv::Mat& bgr, const DeadBorderOptions& options = {});
 
 struct ColourGateOptions {
-  // Largest mean R - G (8-bit levels) over the 5x5 px around a patch centre for it to be evaluated; <= 0
-  // disables the gate. Half-way between a steel or black instrument (0-10) and fat, the palest tissue (45).
+  // A patch centre is evaluated when some pixel of the 5x5 px around it has R - G (8-bit levels) at most
+  // this; <= 0 disables the gate. Half-way between a steel or black instrument (0-10) and fat, the palest
+  // tissue (45). Any pixel, not the mean: the tip of a tapered jaw covers a few pixels of its patch
+  // centre's 5x5 (the mean of which is the tissue's), and real steel mirrors the tissue's red (R - G 15-40
+  // on the real sequence's jaws, 10-25 where they are darkest).
   double max_red_minus_green = 28.0;
   // Patch centres whose 50x50 px patch overlaps the image's dead border (VideoContentRect) are not
   // evaluated: their HOG holds the border's step, which no rendered training patch had (the HOG field
