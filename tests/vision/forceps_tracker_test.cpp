@@ -30,7 +30,7 @@ std::shared_ptr<const ForcepsModel> Model() {
 std::shared_ptr<const ForcepsModel> SmallModel() {
   static const auto model = [] {
     ForcepsTrainingOptions o;
-    o.frames = 6;
+    o.frames = 12;  // 6 held the priors' 3 closed and 3 open jaws by the draws' luck, which the gate's patch sampling moved
     o.forest.trees = 4;
     return std::make_shared<const ForcepsModel>(TrainForcepsModel(o));
   }();

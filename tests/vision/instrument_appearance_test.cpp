@@ -41,7 +41,7 @@ double MeanGreyNear(const LaparoscopeFrame& f, const Eigen::Vector2d& px, double
 
 }  // namespace
 
-TEST_CASE("default appearance is the toy grasper; a realistic one changes only the instrument", "[vision][render]") {
+TEST_CASE("default appearance is the toy grasper, a realistic one changes only the instrument", "[vision][render]") {
   const PinholeCamera camera = ForcepsCamera();
   const LaparoscopeRenderer renderer(camera, ForcepsTissue(5));
   const LaparoscopeFrame toy = renderer.Render(OneInstrument(InstrumentAppearance{}));
@@ -114,7 +114,7 @@ TEST_CASE("randomised training frames keep every part in view and valid appearan
   CHECK_THROWS_AS(ForcepsAppearance("chrome", 1), std::invalid_argument);
 }
 
-TEST_CASE("dead border: a black video band is found and its patches gated; rendered frames have none", "[vision][forceps]") {
+TEST_CASE("dead border: a black video band is found and its patches gated, rendered frames have none", "[vision][forceps]") {
   const PinholeCamera camera = ForcepsCamera();
   const LaparoscopeRenderer renderer(camera, ForcepsTissue(5));
   // A rendered frame whose black shaft crosses the left edge: no band.

@@ -36,7 +36,11 @@ struct ForcepsTrainingOptions {
   // Domain randomisation: every training frame draws its instrument's jaw length, shaft radius and
   // appearance and the camera's blur, noise, gain and compression from `randomisation`
   // (forceps_scenes.h), so that the forest carries over to instruments other than the renderer's toy
-  // grasper. Off: every frame shows the toy grasper through the standard video imaging.
+  // grasper. Off: every frame shows the toy grasper through the standard video imaging. Off by default: on
+  // the toy's renders (eval forceps --seed 1..4) it cost 0.01-0.04 of both tips within 10 px
+  // (0.960 / 0.937 / 0.930 / 0.962 -> 0.940 / 0.927 / 0.898 / 0.925) and lifted a Maryland dissector's
+  // renders (--appearance maryland, seed 1) from 0.13 to 0.22 only; on the real sequence the difference is
+  // within one process' noise.
   bool randomise_instrument = false;
   InstrumentRandomisation randomisation;
   double positive_radius_px = 4.0;
