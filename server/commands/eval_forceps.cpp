@@ -81,7 +81,7 @@ int EvalForceps(const std::vector<std::string>& argv) {
         evidence.Add(tip_evidence);
       }
       if (per_frame)
-        std::cerr << "seq " << s << " frame " << f << (pose.status == st::vision::ForcepsStatus::kOk ? " ok" : " lost") << (pose.full_frame ? " full" : " roi")
+        std::cerr << "seq " << s << " frame " << f << (pose.status == st::vision::ForcepsStatus::kOk ? " ok" : " lost") << (pose.full_frame ? " full" : " roi") << (pose.axis_from_edges ? " axis" : " noaxis")
                   << " L " << score.left_error_px << " R " << score.right_error_px << " C " << score.joint_error_px << " open "
                   << pose.opening_rad * 57.2958 << "/" << seq[static_cast<size_t>(f)].truth.opening_rad * 57.2958 << " img " << pose.image_opening_rad * 57.2958
                   << " conf " << pose.confidence << " truthimg " << TruthImageOpening(seq[static_cast<size_t>(f)].truth) * 57.2958

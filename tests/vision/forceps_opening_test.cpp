@@ -136,3 +136,45 @@ TEST_CASE("forceps jaw mirror predicts the other tip, and the on-axis fit judges
   CHECK(Percentile(mirror_px, 1.0) <= 0.5);
   CHECK(told >= 0.8 * open_views);
 }
+
+// Jaws near edge-on (the shorter jaw's tip over the longer jaw): a closed reading on the longer jaw's tip is
+// fitted by moving the joint along the axis until that tip is a closed forceps' tip, so the mirror from the
+// fit's joint falls back onto the long tip; from the joint on the axis at the joint's image point
+// (AxisPointNearestRay) it lands on the short tip. The tracker proposes both.
+TEST_CASE("forceps jaw mirror from the joint's image point finds the short tip of edge-on jaws a closed fit hides", "[vision][forceps]") {
+  const PinholeCamera camera = ForcepsCamera();
+  const LaparoscopeRenderer renderer(camera, ForcepsTissue(12));
+  std::mt19937_64 rng(53);
+  std::vector<double> from_image_joint, from_closed_fit;
+  for (int k = 0; k < 400 && from_image_joint.size() < 20; ++k) {
+    const LaparoscopeFrameSpec spec = RandomForcepsFrame(rng, camera, 30.0, 1.0);
+    const ForcepsTruth t = ComputeForcepsTruth(camera, spec.scene_from_camera, spec.instruments.front());
+    const PartPoints truth = TruthParts(t);
+    const bool left_long = (truth.left - truth.joint).norm() >= (truth.right - truth.joint).norm();
+    const Eigen::Vector2d long_tip = left_long ? truth.left : truth.right, short_tip = left_long ? truth.right : truth.left;
+    // Open, with the short tip within 6 px of the long jaw's image line: the views the forest misses.
+    const Eigen::Vector2d u = (long_tip - truth.joint).normalized(), d = short_tip - truth.joint;
+    if (t.opening_rad < 0.4 || std::abs(u.x() * d.y() - u.y() * d.x()) > 6.0 || (short_tip - long_tip).norm() < 12.0) continue;
+    const LaparoscopeFrame frame = renderer.Render(spec);
+    const auto axis = MeasureShaftAxis(frame.image, camera, truth);
+    if (!axis) continue;
+    PartPoints closed = truth;
+    closed.left = closed.right = long_tip;
+    const auto closed_fit = FitJawModelOnAxis(camera, *axis, closed);
+    REQUIRE(closed_fit);
+    const auto nearest = [&](const Eigen::Vector3d& joint) {
+      double best = 1e9;
+      for (const auto& p : MirrorTipPx(camera, joint, axis->axis_in_camera, t.jaw_length_mm, long_tip, 1.2)) best = std::min(best, (p - short_tip).norm());
+      return best;
+    };
+    from_image_joint.push_back(nearest(AxisPointNearestRay(*axis, camera.ray(truth.joint))));
+    from_closed_fit.push_back(nearest(closed_fit->joint_in_camera));
+  }
+  WARN("edge-on jaw mirror over " << from_image_joint.size() << " views: short tip error median from the joint's image point "
+                                  << Percentile(from_image_joint, 0.5) << " p90 " << Percentile(from_image_joint, 0.9)
+                                  << " px, from the closed fit's joint " << Percentile(from_closed_fit, 0.5) << " px");
+  REQUIRE(from_image_joint.size() >= 10);
+  CHECK(Percentile(from_image_joint, 0.5) <= 3.0);
+  CHECK(Percentile(from_image_joint, 0.9) <= 7.0);
+  CHECK(Percentile(from_closed_fit, 0.5) >= 8.0);
+}

@@ -55,13 +55,6 @@ double Minimise(Eigen::Matrix<double, N, 1>& x, const Residuals& residuals, int 
   return cost;
 }
 
-// The axis point nearest a viewing ray: minimise |X0 + s a - q ray| over s, q.
-Eigen::Vector3d AxisPointNearestRay(const ShaftAxis& axis, const Eigen::Vector3d& ray) {
-  const Eigen::Vector3d &a = axis.axis_in_camera, &X0 = axis.point_in_camera;
-  const double b = a.dot(ray), den = 1.0 - b * b;
-  return X0 + (den > 1e-9 ? (b * X0.dot(ray) - X0.dot(a)) / den : 0.0) * a;
-}
-
 }  // namespace
 
 std::string ForcepsOpeningOptions::Check() const {

@@ -62,6 +62,7 @@ std::string ForcepsTrackerOptions::Check() const {
   if (!(model_sigma_px > 0)) return "model_sigma_px must be positive";
   if (!(crf_margin >= 0) || max_reranked < 0) return "crf_margin and max_reranked must not be negative";
   if (!(max_mirror_opening_rad > 0 && max_mirror_opening_rad < 3.14)) return "max_mirror_opening_rad must be in (0, pi)";
+  if (!(hidden_tip_probability >= 0 && hidden_tip_probability <= 1)) return "hidden_tip_probability must be in [0, 1]";
   if (!(roi_jaw_lengths > 1 && min_roi_px > 50)) return "roi_jaw_lengths must exceed 1 and min_roi_px 50";
   if (!(min_rotation >= 0 && min_rotation < 1 && min_confidence >= 0 && min_confidence < 1)) return "min_rotation and min_confidence must be in [0, 1)";
   return "";
@@ -128,15 +129,24 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
   const auto model_term = [&](const JawModelFit& f) { return -3.0 * (f.rms_px * f.rms_px) / (options_.model_sigma_px * options_.model_sigma_px); };
   std::vector<PartCandidate> tips = candidates.tips;
   if (options_.propose_mirror_tips) {
+    // The joint on the axis both from the CRF reading's fit and from the joint's image point: a closed
+    // reading of open jaws moves the fit's joint along the axis until the long tip fits closed jaws, and the
+    // mirror from there falls back onto the long tip; the joint's image point (the end of the shaft,
+    // localised to a pixel or two) does not move.
+    const Eigen::Vector3d joints[2] = {crf_fit->joint_in_camera, AxisPointNearestRay(*axis, options_.camera.ray(crf_parts.joint))};
     const Eigen::Vector2d from[2] = {crf_parts.left, crf_parts.right};
     for (int k = 0; k < (crf_best.closed ? 1 : 2); ++k)
-      for (const auto& p : MirrorTipPx(options_.camera, crf_fit->joint_in_camera, axis->axis_in_camera, options_.opening.jaw_length_mm, from[k],
-                                       options_.max_mirror_opening_rad)) {
-        if ((p - from[k]).norm() < options_.crf.min_part_distance_px) continue;
-        const bool known = std::any_of(tips.begin(), tips.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
-        const auto tip = known ? std::nullopt : TipAt(field, *model_->forest, p);
-        if (tip && tip->probability >= options_.candidates.min_probability) tips.push_back(*tip);
-      }
+      for (const Eigen::Vector3d& joint : joints)
+        for (const auto& p : MirrorTipPx(options_.camera, joint, axis->axis_in_camera, options_.opening.jaw_length_mm, from[k],
+                                         options_.max_mirror_opening_rad)) {
+          if ((p - from[k]).norm() < options_.crf.min_part_distance_px) continue;
+          const bool known = std::any_of(tips.begin(), tips.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
+          auto tip = known ? std::nullopt : TipAt(field, *model_->forest, p);
+          if (!tip) continue;
+          if (TipOverOtherJaw(crf_parts.joint, p, from[k], options_.tip_refinement.half_width_per_length))
+            tip = PartCandidate{p, std::max(tip->probability, options_.hidden_tip_probability)};
+          if (tip->probability >= options_.candidates.min_probability) tips.push_back(*tip);
+        }
   }
   struct Scored {
     ForcepsConfiguration configuration;
@@ -190,6 +200,7 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
   if (image.channels() == 3) {
     if (auto r = Rerank(*best, pose.parts, candidates, field, edges, roi_side, image, previous)) {
       best = r->configuration, pose.parts = r->parts;
+      pose.axis_from_edges = true;
     } else if (best->closed) {
       if (auto open = OpenAlternative(*best, candidates, edges, roi_side, image, previous)) best = open->configuration, pose.parts = open->parts;
     }

@@ -10,8 +10,10 @@
 // -1/2 sum (r / sigma)^2 over the joint's and tips' residuals; the best total wins. A closed reading of
 // open jaws with one jaw foreshortened, or seen near edge-on (the short tip over the long jaw), leaves the
 // closed jaws' tip off the shaft's image line, where no closed forceps at the shaft's depth and tilt puts
-// it. The tips the model predicts from the CRF's tips (each jaw's mirror about the axis, jaw_mirror.h)
-// join the hypotheses where the forest sees a tip but none lies near (the short jaw's tip after a return).
+// it. The tips the model predicts from the CRF's tips (each jaw's mirror about the axis, jaw_mirror.h, with
+// the joint on the axis both where the CRF reading's fit puts it and at the joint's image point) join the
+// hypotheses where the forest sees a tip but none lies near (the short jaw's tip after a return), or where
+// the predicted tip lies over the other jaw (the shorter jaw of edge-on jaws), which no patch can show.
 // Without the edges a closed reading is challenged as before: by the open pairs of its tip with each tip
 // hypothesis that ends in tissue, one the model fits with a clear opening scored without the 2D length
 // prior.
@@ -56,6 +58,11 @@ struct ForcepsTrackerOptions {
   // min_probability), and largest opening for it, rad (the catalogue's grasper opens to ~70 degrees).
   bool propose_mirror_tips = true;
   double max_mirror_opening_rad = 1.2;
+  // Tip probability given a predicted tip that lies over the other jaw in the image (tip_refinement.h's
+  // TipOverOtherJaw), at least: the shorter jaw of a pair seen near edge-on ends over, or behind, the
+  // longer one, where no patch shows a tip's end on tissue, so the forest's low vote there (jaw middles are
+  // its hard negatives) is no evidence against it. Chance over the four classes: the CRF's unary is then 0.
+  double hidden_tip_probability = 0.25;
   // Readings (pairs of tip hypotheses) whose CRF score is within crf_margin (nats) of the best are judged
   // by the model too, at most max_reranked of them (each costs a fit).
   double crf_margin = 8.0;
@@ -81,6 +88,7 @@ struct ForcepsPose {
   double image_opening_rad = 0.0;     // angle between the jaws in the image
   double confidence = 0.0;            // rotation likelihood x consistency x mean tip/joint probability, 0..1
   bool full_frame = false;            // this frame was (re-)detected on the whole image
+  bool axis_from_edges = false;       // the reading was judged by the 3D jaw model on the shaft's measured axis
   cv::Rect roi;                       // the region of the final detection
   int patches = 0;                    // forest evaluations this frame
   std::vector<Eigen::Vector2d> tip_hypotheses;  // the region's tip hypotheses (for drawing and diagnosis)

@@ -145,6 +145,13 @@ std::optional<ShaftAxis> MeasureShaftAxis(const cv::Mat& image, const PinholeCam
   return axis;
 }
 
+// Minimise |X0 + s a - q ray| over s, q.
+Eigen::Vector3d AxisPointNearestRay(const ShaftAxis& axis, const Eigen::Vector3d& ray) {
+  const Eigen::Vector3d &a = axis.axis_in_camera, &X0 = axis.point_in_camera;
+  const double b = a.dot(ray), den = 1.0 - b * b;
+  return X0 + (den > 1e-9 ? (b * X0.dot(ray) - X0.dot(a)) / den : 0.0) * a;
+}
+
 std::optional<Eigen::Vector3d> TangentPlaneNormal(const Eigen::Vector3d& J, const Eigen::Vector3d& a, double r, const Eigen::Vector3d& side) {
   const Eigen::Vector3d perp = J - J.dot(a) * a;
   const double d = perp.norm();

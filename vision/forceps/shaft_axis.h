@@ -72,6 +72,10 @@ struct ShaftAxis {
 std::optional<ShaftAxis> MeasureShaftAxis(const cv::Mat& image, const PinholeCamera& camera, const PartPoints& parts,
                                           const ShaftAxisOptions& options = {});
 
+// The axis point nearest the viewing ray `ray` (camera frame, through O): where the axis passes the pixel
+// of the ray, e.g. the joint on the axis from the joint's image point.
+Eigen::Vector3d AxisPointNearestRay(const ShaftAxis& axis, const Eigen::Vector3d& ray);
+
 // The normal of the plane through O tangent to the cylinder of radius r about the line (J, a) on the side
 // of `side` (the plane whose normal is nearest `side`); nullopt when O lies inside the cylinder.
 std::optional<Eigen::Vector3d> TangentPlaneNormal(const Eigen::Vector3d& J, const Eigen::Vector3d& a, double r, const Eigen::Vector3d& side);

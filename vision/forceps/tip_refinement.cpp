@@ -51,12 +51,23 @@ std::string TipRefinementOptions::Check() const {
   return "";
 }
 
+bool TipOverOtherJaw(const Eigen::Vector2d& joint, const Eigen::Vector2d& tip, const Eigen::Vector2d& other_tip, double half_width_per_length) {
+  const Eigen::Vector2d jaw = other_tip - joint;
+  const double length = jaw.norm();
+  if (length < 1e-9 || (tip - joint).norm() >= length) return false;
+  const Eigen::Vector2d u = jaw / length, d = tip - joint;
+  const double along = d.dot(u), across = std::abs(u.x() * d.y() - u.y() * d.x());
+  return along > 0 && across <= 2.0 * std::max(1.5, half_width_per_length * length);
+}
+
 PartPoints RefineTips(const cv::Mat& bgr, const PartPoints& parts, const TipRefinementOptions& options) {
   if (auto e = options.Check(); !e.empty()) throw std::invalid_argument("tip refinement: " + e);
   if (bgr.empty() || bgr.type() != CV_8UC3) return parts;
   PartPoints out = parts;
-  out.left = Refine(bgr, parts.joint, parts.left, options);
-  out.right = Refine(bgr, parts.joint, parts.right, options);
+  if (!TipOverOtherJaw(parts.joint, parts.left, parts.right, options.half_width_per_length))
+    out.left = Refine(bgr, parts.joint, parts.left, options);
+  if (!TipOverOtherJaw(parts.joint, parts.right, parts.left, options.half_width_per_length))
+    out.right = Refine(bgr, parts.joint, parts.right, options);
   return out;
 }
 

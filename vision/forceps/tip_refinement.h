@@ -4,6 +4,11 @@
 // R - G (mean over 3 px across the line) rises above the colour gate's limit, and backing off by the jaw's
 // half-width (the renderer's and the truth's tip is the centre of the jaw's rounded end). The move is
 // accepted only when it stays within max_shift of the hypothesis, in jaw lengths.
+// A tip that lies over the other jaw in the image is left where it is: with the jaws' plane near edge-on
+// (or one jaw foreshortened towards the camera) the shorter jaw ends over the longer one, and the grey run
+// beyond it is the other jaw, which the walk would follow to the other jaw's end and so turn an open reading
+// into a closed one. "Over" is within the jaws' image width (two half-widths of the longer jaw, the less
+// foreshortened one) of the longer jaw's centre line, short of its end.
 // Thread-safety: a free function; safe from any thread.
 #pragma once
 #include <Eigen/Core>
@@ -25,7 +30,12 @@ struct TipRefinementOptions {
   std::string Check() const;
 };
 
-// parts with both tips moved to their jaws' ends; unchanged on a grey image.
+// parts with both tips moved to their jaws' ends (but a tip over the other jaw, see above); unchanged on a
+// grey image.
 PartPoints RefineTips(const cv::Mat& bgr, const PartPoints& parts, const TipRefinementOptions& options = {});
+
+// Whether `tip` lies over the jaw joint -> other_tip in the image: nearer the joint than other_tip, and within
+// two half-widths of that jaw (half_width_per_length of its image length, at least 1.5 px) of its centre line.
+bool TipOverOtherJaw(const Eigen::Vector2d& joint, const Eigen::Vector2d& tip, const Eigen::Vector2d& other_tip, double half_width_per_length);
 
 }  // namespace st::vision

@@ -1,0 +1,65 @@
+// The tip refinement (vision/forceps/tip_refinement.h): a tip hypothesis part-way along its jaw walks to the
+// jaw's end, and a tip lying over the other jaw (the shorter jaw of a pair seen near edge-on) stays where it
+// is instead of walking along the other jaw to its end.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <random>
+
+#include "vision/forceps/forceps_scenes.h"
+#include "vision/forceps/tip_refinement.h"
+
+using namespace st::vision;
+
+TEST_CASE("forceps tip refinement: a tip over the other jaw is told by the jaws' image width", "[vision][forceps]") {
+  const Eigen::Vector2d joint(100, 100), long_tip(180, 100);  // 80 px jaw: half-width 0.094 x 80 = 7.5 px
+  CHECK(TipOverOtherJaw(joint, Eigen::Vector2d(150, 103), long_tip, 0.094));
+  CHECK(TipOverOtherJaw(joint, Eigen::Vector2d(150, -14.0 + 100), long_tip, 0.094));
+  CHECK_FALSE(TipOverOtherJaw(joint, Eigen::Vector2d(150, 120), long_tip, 0.094));  // beside it: open jaws
+  CHECK_FALSE(TipOverOtherJaw(joint, Eigen::Vector2d(185, 100), long_tip, 0.094));  // beyond its end
+  CHECK_FALSE(TipOverOtherJaw(joint, Eigen::Vector2d(60, 100), long_tip, 0.094));   // behind the joint
+  CHECK_FALSE(TipOverOtherJaw(joint, long_tip, long_tip, 0.094));                   // closed jaws: one tip
+}
+
+// Half the frames with the jaws rolled to within 25 degrees of edge-on (RandomForcepsFrame's edge_on_share),
+// where one jaw's tip often lies over the other jaw. (Without the test for it, refinement moved the true tips
+// of 42 of 560 frames of `eval forceps --seed 6` by more than 5 px, onto the other jaw's end.)
+TEST_CASE("forceps tip refinement keeps true tips, and brings a tip back to its jaw's end unless it lies over the other jaw", "[vision][forceps]") {
+  const PinholeCamera camera = ForcepsCamera();
+  const LaparoscopeRenderer renderer(camera, ForcepsTissue(61));
+  std::mt19937_64 rng(17);
+  int frames = 0, true_moved = 0, over = 0, pulled = 0, pulled_back = 0;
+  for (int k = 0; k < 80; ++k) {
+    const LaparoscopeFrameSpec spec = RandomForcepsFrame(rng, camera, 30.0, 0.5);
+    const ForcepsTruth t = ComputeForcepsTruth(camera, spec.scene_from_camera, spec.instruments.front());
+    const cv::Mat image = renderer.Render(spec).image;
+    const PartPoints truth{t.left_tip_px, t.right_tip_px, t.joint_px, t.shaft_point_px};
+    ++frames;
+    const PartPoints kept = RefineTips(image, truth);
+    true_moved += std::max((kept.left - truth.left).norm(), (kept.right - truth.right).norm()) > 5.0 ? 1 : 0;
+    // Each tip pulled a quarter of its jaw towards the joint (the forest firing part-way along the jaw): over
+    // the other jaw when the jaws are closed or overlap in the image, else free to walk back.
+    for (int side = 0; side < 2; ++side) {
+      const Eigen::Vector2d tip = side == 0 ? truth.left : truth.right, other = side == 0 ? truth.right : truth.left;
+      if ((tip - truth.joint).norm() < 30.0) continue;
+      PartPoints moved = truth;
+      (side == 0 ? moved.left : moved.right) = truth.joint + 0.75 * (tip - truth.joint);
+      const Eigen::Vector2d start = side == 0 ? moved.left : moved.right;
+      const PartPoints refined = RefineTips(image, moved);
+      const Eigen::Vector2d end = side == 0 ? refined.left : refined.right;
+      if (TipOverOtherJaw(truth.joint, start, other, TipRefinementOptions{}.half_width_per_length)) {
+        ++over;
+        CHECK((end - start).norm() < 1e-9);
+      } else {
+        ++pulled;
+        pulled_back += (end - tip).norm() <= 4.0 ? 1 : 0;
+      }
+    }
+  }
+  WARN("tip refinement: true tips moved > 5 px in " << true_moved << "/" << frames << " frames; pulled tips back within 4 px "
+                                                    << pulled_back << "/" << pulled << ", " << over << " left over the other jaw");
+  CHECK(true_moved <= 0.05 * frames);
+  REQUIRE(over >= 5);
+  REQUIRE(pulled >= 20);
+  CHECK(pulled_back >= 0.8 * pulled);
+}
