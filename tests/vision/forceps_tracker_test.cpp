@@ -116,11 +116,11 @@ TEST_CASE("forceps pose on rendered sequences: strict PCP, re-detection after a 
     CHECK(frames <= 5);
   }
   // The issue's figures on these two sequences: with this 50-frame model, trained in this case's own process
-  // as CTest runs it, both tips are within 10 px in 0.976 of the frames (figures differ when another case
+  // as CTest runs it, both tips are within 10 px in 0.98-0.99 of the frames (figures differ when another case
   // trained a forest first: OpenCV's forest draws on a global random generator), the opening error median
-  // is 1.7 degrees, and the tips' re-acquisition (counted over frames with every part in view) meets the
-  // issue. Over more sequences the tips are not yet at 90 % everywhere: `smart-trocar eval forceps --seed S`
-  // gives 0.84-0.97 on seeds 1-8 (the misses: jaws seen edge-on, one tip lying over the other jaw).
+  // is about 2 degrees, and the tips' re-acquisition (counted over frames with every part in view) meets the
+  // issue. Over more sequences `smart-trocar eval forceps --seed S` gives 0.94-0.99 on seeds 1-8 (was
+  // 0.84-0.97 before the tracker proposed and judged the tips of jaws seen edge-on, one lying over the other).
   const double tips = static_cast<double>(all.both_tips_within) / all.scored;
   WARN("forceps: both tips within 10 px " << tips << ", opening error median " << MedianOf(all.opening_error_deg) << " deg");
   CHECK(tips >= 0.90);

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "vision/forceps/jaw_mirror.h"
+#include "vision/forceps/jaw_overlap.h"
 
 namespace st::vision {
 namespace {
@@ -33,6 +34,9 @@ bool EndsInTissue(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen:
   return tissue >= 2;
 }
 
+// log((1 - w) exp(-z^2 / 2) + w): a Gaussian's log-likelihood with an outlier share w, in (ln w, 0].
+double RobustGaussianLog(double z, double w) { return std::log((1.0 - w) * std::exp(-0.5 * z * z) + w); }
+
 // The forest's best tip probability on the grid points within one grid step of px, and where; nullopt
 // outside the field.
 std::optional<PartCandidate> TipAt(const HogField& field, const PartForest& forest, const Eigen::Vector2d& px) {
@@ -57,10 +61,14 @@ std::string ForcepsTrackerOptions::Check() const {
   if (auto e = crf.Check(); !e.empty()) return "crf: " + e;
   if (auto e = opening.Check(); !e.empty()) return "opening: " + e;
   if (auto e = tip_refinement.Check(); !e.empty()) return "tip refinement: " + e;
+  if (auto e = overlap.Check(); !e.empty()) return "overlap: " + e;
+  if (!(silhouette_outlier > 0 && silhouette_outlier <= 1)) return "silhouette_outlier must be in (0, 1]";
   if (!(max_opening_fit_rms_px > 0)) return "max_opening_fit_rms_px must be positive";
   if (!(min_open_fit_rad >= 0)) return "min_open_fit_rad must not be negative";
   if (!(model_sigma_px > 0)) return "model_sigma_px must be positive";
   if (!(crf_margin >= 0) || max_reranked < 0) return "crf_margin and max_reranked must not be negative";
+  if (!(opening_temporal_sigma_rad > 0 && opening_temporal_outlier > 0 && opening_temporal_outlier <= 1))
+    return "opening_temporal_sigma_rad must be positive and opening_temporal_outlier in (0, 1]";
   if (!(max_mirror_opening_rad > 0 && max_mirror_opening_rad < 3.14)) return "max_mirror_opening_rad must be in (0, pi)";
   if (!(hidden_tip_probability >= 0 && hidden_tip_probability <= 1)) return "hidden_tip_probability must be in [0, 1]";
   if (!(roi_jaw_lengths > 1 && min_roi_px > 50)) return "roi_jaw_lengths must exceed 1 and min_roi_px 50";
@@ -119,14 +127,39 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::OpenAlternative(const For
 // over the other jaw being legitimate. nullopt when the axis is not measured: the caller falls back.
 std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfiguration& crf_best, const PartPoints& crf_parts,
                                                               const PartCandidates& candidates, const HogField& field, const EdgeMap& edges,
-                                                              double roi_side, const cv::Mat& image, const std::optional<PartPoints>& previous) const {
+                                                              double roi_side, const cv::Mat& image, const std::optional<PartPoints>& previous,
+                                                              const std::optional<double>& previous_opening_rad) const {
   const auto axis = MeasureShaftAxis(image, options_.camera, crf_parts, options_.opening.shaft);
   if (!axis) return std::nullopt;
   const auto crf_fit = FitJawModelOnAxis(options_.camera, *axis, crf_parts, options_.opening);
   if (!crf_fit) return std::nullopt;
   const bool previous_closed = previous && (previous->left - previous->right).norm() < options_.crf.min_part_distance_px;
   const auto crf_score = [&](const ForcepsConfiguration& c) { return c.log_posterior - (previous_closed ? c.temporal_tips : 0.0); };
-  const auto model_term = [&](const JawModelFit& f) { return -3.0 * (f.rms_px * f.rms_px) / (options_.model_sigma_px * options_.model_sigma_px); };
+  // The silhouette's jaw end over a reading's longer jaw (jaw_overlap.h), once per joint and tip.
+  std::vector<std::pair<PartPoints, std::optional<Eigen::Vector2d>>> overlap_ends;
+  const auto overlap_end = [&](const Eigen::Vector2d& joint, const Eigen::Vector2d& tip) {
+    for (const auto& [key, end] : overlap_ends)
+      if ((key.joint - joint).norm() < 1e-9 && (key.left - tip).norm() < 1e-9) return end;
+    const auto end = FindTipOverJaw(image, joint, tip, options_.overlap);
+    overlap_ends.push_back({PartPoints{tip, tip, joint, joint}, end});
+    return end;
+  };
+  const auto model_term = [&](const JawModelFit& f, const PartPoints& p) {
+    double term = -3.0 * (f.rms_px * f.rms_px) / (options_.model_sigma_px * options_.model_sigma_px);
+    if (previous_opening_rad) {
+      const double z = (f.opening_rad - *previous_opening_rad) / options_.opening_temporal_sigma_rad;
+      term += RobustGaussianLog(z, options_.opening_temporal_outlier);
+    }
+    if (options_.silhouette_outlier < 1) {
+      // A reading whose shorter tip lies over its longer jaw (or closed) says where the silhouette's jaw end is.
+      const bool left_long = (p.left - p.joint).norm() >= (p.right - p.joint).norm();
+      const Eigen::Vector2d &long_tip = left_long ? p.left : p.right, &short_tip = left_long ? p.right : p.left;
+      if ((long_tip - short_tip).norm() < 1e-9 || TipOverOtherJaw(p.joint, short_tip, long_tip, options_.overlap.half_width_per_length))
+        if (const auto end = overlap_end(p.joint, long_tip))
+          term += RobustGaussianLog((short_tip - *end).norm() / options_.model_sigma_px, options_.silhouette_outlier);
+    }
+    return term;
+  };
   std::vector<PartCandidate> tips = candidates.tips;
   if (options_.propose_mirror_tips) {
     // The joint on the axis both from the CRF reading's fit and from the joint's image point: a closed
@@ -148,6 +181,15 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
           if (tip->probability >= options_.candidates.min_probability) tips.push_back(*tip);
         }
   }
+  if (options_.propose_overlap_tips) {
+    const Eigen::Vector2d from[2] = {crf_parts.left, crf_parts.right};
+    for (int k = 0; k < (crf_best.closed ? 1 : 2); ++k) {
+      const auto p = overlap_end(crf_parts.joint, from[k]);
+      if (!p) continue;
+      const bool known = std::any_of(tips.begin(), tips.end(), [&](const PartCandidate& u) { return (u.px - *p).norm() < options_.candidates.nms_radius_px; });
+      if (!known) tips.push_back(PartCandidate{*p, options_.hidden_tip_probability});
+    }
+  }
   struct Scored {
     ForcepsConfiguration configuration;
     double crf = 0;
@@ -164,25 +206,26 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
   std::sort(readings.begin(), readings.end(), [](const Scored& x, const Scored& y) { return x.crf > y.crf; });
   const double top = std::max(crf_score(crf_best), readings.empty() ? -1e300 : readings.front().crf);
   Reading best{crf_best, crf_parts};
-  double best_score = crf_score(crf_best) + model_term(*crf_fit);
+  double best_score = crf_score(crf_best) + model_term(*crf_fit, crf_parts);
   int fitted = 0;
   for (const auto& r : readings) {
     if (r.crf < top - options_.crf_margin || fitted >= options_.max_reranked) break;
     if ((r.configuration.parts.left - crf_best.parts.left).norm() < 1e-9 && (r.configuration.parts.right - crf_best.parts.right).norm() < 1e-9 &&
         (r.configuration.parts.joint - crf_best.parts.joint).norm() < 1e-9)
       continue;
-    if (r.crf <= best_score) break;  // the model's term is never positive
+    if (r.crf <= best_score) break;  // the model's terms are never positive
     ++fitted;
     const PartPoints parts = Refine(image, r.configuration.parts);
     const auto fit = FitJawModelOnAxis(options_.camera, *axis, parts, options_.opening);
     if (!fit) continue;
-    const double score = r.crf + model_term(*fit);
+    const double score = r.crf + model_term(*fit, parts);
     if (score > best_score) best = Reading{r.configuration, parts}, best_score = score;
   }
   return best;
 }
 
-ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, const cv::Rect& roi, const std::optional<PartPoints>& previous) const {
+ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, const cv::Rect& roi, const std::optional<PartPoints>& previous,
+                                   const std::optional<double>& previous_opening_rad) const {
   ForcepsPose pose;
   pose.roi = roi;
   const HogField field(grey, roi);
@@ -198,7 +241,7 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
   if (!best) return pose;
   pose.parts = Refine(image, best->parts);
   if (image.channels() == 3) {
-    if (auto r = Rerank(*best, pose.parts, candidates, field, edges, roi_side, image, previous)) {
+    if (auto r = Rerank(*best, pose.parts, candidates, field, edges, roi_side, image, previous, previous_opening_rad)) {
       best = r->configuration, pose.parts = r->parts;
       pose.axis_from_edges = true;
     } else if (best->closed) {
@@ -235,12 +278,12 @@ ForcepsPose ForcepsTracker::track(const cv::Mat& image) {
     const cv::Rect roi = cv::Rect(static_cast<int>(p.joint.x() - 0.5 * side), static_cast<int>(p.joint.y() - 0.5 * side),
                                   static_cast<int>(side), static_cast<int>(side)) & full;
     if (!roi.empty()) {
-      pose = Detect(image, grey, roi, last_->parts);
+      pose = Detect(image, grey, roi, last_->parts, last_->opening_rad);
       done = pose.status == ForcepsStatus::kOk;
     }
   }
   if (!done) {
-    pose = Detect(image, grey, full, std::nullopt);
+    pose = Detect(image, grey, full, std::nullopt, std::nullopt);
     pose.full_frame = true;
   }
   if (pose.status == ForcepsStatus::kOk) {

@@ -13,7 +13,10 @@
 // it. The tips the model predicts from the CRF's tips (each jaw's mirror about the axis, jaw_mirror.h, with
 // the joint on the axis both where the CRF reading's fit puts it and at the joint's image point) join the
 // hypotheses where the forest sees a tip but none lies near (the short jaw's tip after a return), or where
-// the predicted tip lies over the other jaw (the shorter jaw of edge-on jaws), which no patch can show.
+// the predicted tip lies over the other jaw (the shorter jaw of edge-on jaws), which no patch can show;
+// so does the end of a jaw the silhouette shows over a reading's longer jaw (jaw_overlap.h), which also
+// judges the readings that put their shorter tip over that jaw (or are closed), and the 3D opening's
+// continuity from the last frame separates the two readings the geometry of edge-on jaws leaves.
 // Without the edges a closed reading is challenged as before: by the open pairs of its tip with each tip
 // hypothesis that ends in tissue, one the model fits with a clear opening scored without the 2D length
 // prior.
@@ -32,6 +35,7 @@
 #include "vision/forceps/forceps_crf.h"
 #include "vision/forceps/forceps_model.h"
 #include "vision/forceps/forceps_opening.h"
+#include "vision/forceps/jaw_overlap.h"
 #include "vision/forceps/part_candidates.h"
 #include "vision/forceps/tip_refinement.h"
 
@@ -63,10 +67,28 @@ struct ForcepsTrackerOptions {
   // longer one, where no patch shows a tip's end on tissue, so the forest's low vote there (jaw middles are
   // its hard negatives) is no evidence against it. Chance over the four classes: the CRF's unary is then 0.
   double hidden_tip_probability = 0.25;
+  // Whether the tip of a jaw ending over a CRF reading's jaw, where the silhouette shows one
+  // (jaw_overlap.h), is proposed too, with hidden_tip_probability.
+  bool propose_overlap_tips = true;
+  JawOverlapOptions overlap;
+  // Where the silhouette shows a jaw ending over a reading's longer jaw, a reading whose shorter tip lies
+  // over that jaw (or a closed one) is judged by the distance of its shorter tip from that end too, a robust
+  // Gaussian of spread model_sigma_px with this outlier share (a highlight beside the jaws can make a false
+  // end; the penalty stays below -ln w, 3 nats). 1 turns the term off.
+  double silhouette_outlier = 0.05;
   // Readings (pairs of tip hypotheses) whose CRF score is within crf_margin (nats) of the best are judged
   // by the model too, at most max_reranked of them (each costs a fit).
   double crf_margin = 8.0;
   int max_reranked = 16;
+  // The 3D opening's continuity between frames in the model's judgement, a robust Gaussian on the change
+  // from the last frame's opening: log((1 - w) exp(-d^2 / (2 sigma^2)) + w). Jaws seen near edge-on leave
+  // two readings the geometry cannot tell apart (the long tip's viewing ray meets the sphere of the jaw's
+  // length twice: the jaw tilted towards or away from the camera, and closed jaws always have such an open
+  // twin), which differ in opening by tens of degrees; a grasper opens or closes fully (~70 degrees) in a
+  // third of a second at the fastest, 7-8 degrees per frame at 30 Hz. The outlier share w bounds the
+  // penalty (-ln w, 3 nats) so that a misread frame does not lock the next ones.
+  double opening_temporal_sigma_rad = 0.14;
+  double opening_temporal_outlier = 0.05;
   // Side of the region of interest, in longest-jaw lengths (px) of the last pose: the shaft point lies
   // 1.5 jaw lengths behind the joint and the instrument moves between frames. Never below min_roi_px.
   double roi_jaw_lengths = 5.0;
@@ -103,7 +125,9 @@ class ForcepsTracker {
   void reset() { last_.reset(); }
 
  private:
-  ForcepsPose Detect(const cv::Mat& image, const cv::Mat& grey, const cv::Rect& roi, const std::optional<PartPoints>& previous) const;
+  // previous, previous_opening_rad: the last frame's parts and 3D opening when tracking.
+  ForcepsPose Detect(const cv::Mat& image, const cv::Mat& grey, const cv::Rect& roi, const std::optional<PartPoints>& previous,
+                     const std::optional<double>& previous_opening_rad) const;
   PartPoints Refine(const cv::Mat& image, const PartPoints& parts) const;
   struct Reading {
     ForcepsConfiguration configuration;
@@ -112,7 +136,7 @@ class ForcepsTracker {
   // The reading the CRF and the 3D jaw model together prefer (colour frames with the shaft's edges found).
   std::optional<Reading> Rerank(const ForcepsConfiguration& crf_best, const PartPoints& crf_parts, const PartCandidates& candidates,
                                 const HogField& field, const EdgeMap& edges, double roi_side, const cv::Mat& image,
-                                const std::optional<PartPoints>& previous) const;
+                                const std::optional<PartPoints>& previous, const std::optional<double>& previous_opening_rad) const;
   // Without the edges: an open configuration that explains the frame better than a closed reading.
   std::optional<Reading> OpenAlternative(const ForcepsConfiguration& closed, const PartCandidates& candidates, const EdgeMap& edges,
                                          double roi_side, const cv::Mat& image, const std::optional<PartPoints>& previous) const;

@@ -29,9 +29,13 @@ struct ShaftAxisOptions {
   double shaft_radius_mm = 2.5;    // from the instrument catalogue
   // Half-length of the profile across the shaft scanned for its edges, px: a 5 mm shaft at 40 mm is 57 px.
   double max_half_width_px = 45.0;
-  // Stations behind the joint, in longest-jaw image lengths (at least min_jaw_px): past the joint's
-  // rounded end, and far enough apart for the edges' convergence to show.
-  double first_station_jaws = 1.2, last_station_jaws = 4.0, station_step_jaws = 0.25;
+  // Stations behind the joint, in longest-jaw image lengths (at least min_jaw_px): behind the joint the
+  // shaft's silhouette is straight (its rounded end lies in front of the joint), and the span gives the
+  // edges' convergence. From 0.6 rather than 1.2 jaw lengths, and 0.15 apart rather than 0.25: a shaft
+  // leaving the image a jaw length or two behind the joint still gets its stations (rendered sequences of
+  // `eval forceps` seeds 1-8, every 3rd frame with the true parts: axis measured in 1364 rather than 1173 of
+  // 1389 frames, direction error median 0.22 rather than 0.30 deg, p90 1.3 rather than 1.8 deg).
+  double first_station_jaws = 0.6, last_station_jaws = 4.0, station_step_jaws = 0.15;
   double min_jaw_px = 20.0;
   // Smallest step of the profile channel, 8-bit levels, for an edge.
   double min_step = 4.0;
