@@ -90,7 +90,7 @@ int EvalForceps(const std::vector<std::string>& argv) {
         evidence.Add(tip_evidence);
       }
       if (per_frame)
-        std::cerr << "seq " << s << " frame " << f << (pose.status == st::vision::ForcepsStatus::kOk ? " ok" : " lost") << (pose.full_frame ? " full" : " roi")
+        std::cerr << "seq " << s << " frame " << f << (pose.status == st::vision::ForcepsStatus::kOk ? " ok" : " lost") << (pose.full_frame ? " full" : " roi") << (pose.axis_from_edges ? " axis" : " noaxis")
                   << " L " << score.left_error_px << " R " << score.right_error_px << " C " << score.joint_error_px << " open "
                   << pose.opening_rad * 57.2958 << "/" << seq[static_cast<size_t>(f)].truth.opening_rad * 57.2958 << " img " << pose.image_opening_rad * 57.2958
                   << " conf " << pose.confidence << " truthimg " << TruthImageOpening(seq[static_cast<size_t>(f)].truth) * 57.2958
@@ -98,7 +98,8 @@ int EvalForceps(const std::vector<std::string>& argv) {
                   << (seq[static_cast<size_t>(f)].truth.right_tip_px - seq[static_cast<size_t>(f)].truth.joint_px).norm() << " hypL "
                   << Nearest(pose.tip_hypotheses, seq[static_cast<size_t>(f)].truth.left_tip_px) << " hypR "
                   << Nearest(pose.tip_hypotheses, seq[static_cast<size_t>(f)].truth.right_tip_px) << " pL " << tip_evidence.tip_probability[0]
-                  << " pR " << tip_evidence.tip_probability[1] << (score.scored && !seq[static_cast<size_t>(f)].away ? " scored" : "") << "\n";
+                  << " pR " << tip_evidence.tip_probability[1] << " truthLRC " << seq[static_cast<size_t>(f)].truth.left_tip_px.transpose() << " "
+                  << seq[static_cast<size_t>(f)].truth.right_tip_px.transpose() << " " << seq[static_cast<size_t>(f)].truth.joint_px.transpose() << (score.scored && !seq[static_cast<size_t>(f)].away ? " scored" : "") << "\n";
       if (!draw || f % draw_every != 0) return;
       cv::Mat out = frame.image.clone();
       st::vision::DrawForcepsPose(out, pose, &seq[static_cast<size_t>(f)].truth);

@@ -29,9 +29,13 @@ struct ShaftAxisOptions {
   double shaft_radius_mm = 2.5;    // from the instrument catalogue
   // Half-length of the profile across the shaft scanned for its edges, px: a 5 mm shaft at 40 mm is 57 px.
   double max_half_width_px = 45.0;
-  // Stations behind the joint, in longest-jaw image lengths (at least min_jaw_px): past the joint's
-  // rounded end, and far enough apart for the edges' convergence to show.
-  double first_station_jaws = 1.2, last_station_jaws = 4.0, station_step_jaws = 0.25;
+  // Stations behind the joint, in longest-jaw image lengths (at least min_jaw_px): behind the joint the
+  // shaft's silhouette is straight (its rounded end lies in front of the joint), and the span gives the
+  // edges' convergence. From 0.6 rather than 1.2 jaw lengths, and 0.15 apart rather than 0.25: a shaft
+  // leaving the image a jaw length or two behind the joint still gets its stations (rendered sequences of
+  // `eval forceps` seeds 1-8, every 3rd frame with the true parts: axis measured in 1364 rather than 1173 of
+  // 1389 frames, direction error median 0.22 rather than 0.30 deg, p90 1.3 rather than 1.8 deg).
+  double first_station_jaws = 0.6, last_station_jaws = 4.0, station_step_jaws = 0.15;
   double min_jaw_px = 20.0;
   // Smallest step of the profile channel, 8-bit levels, for an edge.
   double min_step = 4.0;
@@ -71,6 +75,10 @@ struct ShaftAxis {
 // near parallel for a finite distance. Throws std::invalid_argument when the options fail Check().
 std::optional<ShaftAxis> MeasureShaftAxis(const cv::Mat& image, const PinholeCamera& camera, const PartPoints& parts,
                                           const ShaftAxisOptions& options = {});
+
+// The axis point nearest the viewing ray `ray` (camera frame, through O): where the axis passes the pixel
+// of the ray, e.g. the joint on the axis from the joint's image point.
+Eigen::Vector3d AxisPointNearestRay(const ShaftAxis& axis, const Eigen::Vector3d& ray);
 
 // The normal of the plane through O tangent to the cylinder of radius r about the line (J, a) on the side
 // of `side` (the plane whose normal is nearest `side`); nullopt when O lies inside the cylinder.
