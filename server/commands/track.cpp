@@ -205,7 +205,7 @@ int Track(const std::vector<std::string>& argv) {
           "features (KLT) in the region X,Y,W,H (px), the camera turning about the rig's pivot; the pose CSV then holds "
           "the camera in the first frame's camera frame (mm), not in the room.\n"
           "--forceps: the articulated forceps (CRF over part-forest hypotheses; its detector is trained at start-up on "
-          "rendered frames, ~15 s) and its 3D jaw opening, one row per frame:\n  " +
+          "rendered frames, ~25 s) and its 3D jaw opening, one row per frame:\n  " +
           std::string(st::server::kForcepsCsvHeader) +
           "\nfound=0 rows leave the rest empty; `analyze --gripper` reads the opening as the gripper signal.");
   args.flag("endoscope", "track instruments in laparoscope video")
