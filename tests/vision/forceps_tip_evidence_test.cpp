@@ -12,7 +12,7 @@ using namespace st::vision;
 
 TEST_CASE("tip evidence: nearest hypothesis per true tip, forest probability at it, groups by jaw length", "[vision][forceps]") {
   ForcepsTrainingOptions o;
-  o.frames = 6;
+  o.frames = 12;  // the priors need 3 closed and 3 open jaws; a third of the random frames are closed (as forceps_tracker_test)
   o.forest.trees = 4;
   const ForcepsModel model = TrainForcepsModel(o);
   const PinholeCamera camera = ForcepsCamera();
