@@ -9,6 +9,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// Uniform in [range[0], range[1]].
+double Draw(std::mt19937_64& rng, const double* range) { return range[0] + (range[1] - range[0]) * std::uniform_real_distribution<double>(0.0, 1.0)(rng); }
+
 ImagingOptions VideoImaging(std::uint64_t noise_seed) {
   ImagingOptions imaging;
   imaging.blur_sigma_px = 0.7;
@@ -46,38 +49,36 @@ std::string InstrumentRandomisation::Check() const {
 
 InstrumentAppearance RandomAppearance(std::mt19937_64& rng, const InstrumentRandomisation& r, double jaw_length_mm) {
   std::uniform_real_distribution<double> uni(0.0, 1.0);
-  const auto draw = [&](const double* range) { return range[0] + (range[1] - range[0]) * uni(rng); };
   InstrumentAppearance a;
-  a.shaft_level = draw(r.shaft_level);
-  const double blue = draw(r.shaft_blue_tint);
+  a.shaft_level = Draw(rng, r.shaft_level);
+  const double blue = Draw(rng, r.shaft_blue_tint);
   a.shaft_tint_bgr = Eigen::Vector3d(blue, 1.0, 2.0 - blue);
-  a.shaft_specular = draw(r.shaft_specular);
+  a.shaft_specular = Draw(rng, r.shaft_specular);
   const bool clevis = uni(rng) < r.clevis_share;
-  const double clevis_jaws = draw(r.clevis_length_jaws), at_shaft = draw(r.clevis_radius_at_shaft), at_joint = draw(r.clevis_radius_at_joint);
+  const double clevis_jaws = Draw(rng, r.clevis_length_jaws), at_shaft = Draw(rng, r.clevis_radius_at_shaft), at_joint = Draw(rng, r.clevis_radius_at_joint);
   a.clevis_length_mm = clevis ? clevis_jaws * jaw_length_mm : 0.0;
   a.clevis_radius_at_shaft = at_shaft;
   a.clevis_radius_at_joint = std::min(at_joint, at_shaft);
-  a.jaw_radius_at_joint = draw(r.jaw_radius_at_joint);
-  a.jaw_radius_at_tip = a.jaw_radius_at_joint * draw(r.jaw_taper);
-  a.jaw_level = draw(r.steel_level);
+  a.jaw_radius_at_joint = Draw(rng, r.jaw_radius_at_joint);
+  a.jaw_radius_at_tip = a.jaw_radius_at_joint * Draw(rng, r.jaw_taper);
+  a.jaw_level = Draw(rng, r.steel_level);
   a.clevis_level = std::clamp(a.jaw_level * (0.9 + 0.2 * uni(rng)), 0.0, 255.0);
-  a.jaw_specular = draw(r.steel_specular);
-  a.steel_tint_bgr = Eigen::Vector3d(1.0, 1.0, draw(r.steel_red_tint));
+  a.jaw_specular = Draw(rng, r.steel_specular);
+  a.steel_tint_bgr = Eigen::Vector3d(1.0, 1.0, Draw(rng, r.steel_red_tint));
   return a;
 }
 
 void RandomiseInstrument(std::mt19937_64& rng, const InstrumentRandomisation& r, LaparoscopeFrameSpec& spec) {
   std::uniform_real_distribution<double> uni(0.0, 1.0);
-  const auto draw = [&](const double* range) { return range[0] + (range[1] - range[0]) * uni(rng); };
   LaparoscopeInstrument& ins = spec.instruments.front();
-  ins.jaw_length_mm = draw(r.jaw_length_mm);
-  ins.shaft_radius_mm = draw(r.shaft_radius_mm);
+  ins.jaw_length_mm = Draw(rng, r.jaw_length_mm);
+  ins.shaft_radius_mm = Draw(rng, r.shaft_radius_mm);
   ins.appearance = RandomAppearance(rng, r, ins.jaw_length_mm);
-  spec.imaging.blur_sigma_px = draw(r.blur_sigma_px);
-  spec.imaging.noise_sigma = draw(r.noise_sigma);
-  spec.imaging.gain = draw(r.gain);
+  spec.imaging.blur_sigma_px = Draw(rng, r.blur_sigma_px);
+  spec.imaging.noise_sigma = Draw(rng, r.noise_sigma);
+  spec.imaging.gain = Draw(rng, r.gain);
   const bool jpeg = uni(rng) < r.jpeg_share;
-  const double quality = draw(r.jpeg_quality);
+  const double quality = Draw(rng, r.jpeg_quality);
   spec.imaging.jpeg_quality = jpeg ? static_cast<int>(std::lround(quality)) : 0;
 }
 
@@ -100,13 +101,9 @@ LaparoscopeFrameSpec DrawForcepsFrame(std::mt19937_64& rng, const PinholeCamera&
   truth_options.margin_px = margin_px;
   for (;;) {
     LaparoscopeFrameSpec spec;
-    LaparoscopeInstrument ins;
-    if (randomisation) {
-      spec.instruments.push_back(ins);
-      RandomiseInstrument(rng, *randomisation, spec);
-      ins = spec.instruments.front();
-      spec.instruments.clear();
-    }
+    spec.instruments.emplace_back();
+    if (randomisation) RandomiseInstrument(rng, *randomisation, spec);
+    LaparoscopeInstrument& ins = spec.instruments.front();
     const double z = 55.0 + 45.0 * uni(rng);
     const Eigen::Vector2d px(camera.width * uni(rng), camera.height * uni(rng));
     ins.tip_in_scene = camera.ray(px) * (z / camera.ray(px).z());
@@ -118,7 +115,6 @@ LaparoscopeFrameSpec DrawForcepsFrame(std::mt19937_64& rng, const PinholeCamera&
     if (edge_on_share > 0 && uni(rng) < edge_on_share)
       ins.roll_rad = (uni(rng) < 0.5 ? 0.5 : -0.5) * kPi + (2 * uni(rng) - 1) * 25.0 * kPi / 180.0;
     ins.jaw_opening_rad = uni(rng) < 0.33 ? 0.08 * uni(rng) : 1.0 * uni(rng);
-    spec.instruments.push_back(ins);
     if (randomisation) {
       spec.imaging.noise_seed = rng();
     } else {
