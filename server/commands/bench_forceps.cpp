@@ -66,9 +66,8 @@ int BenchForceps(const std::vector<std::string>& argv) {
     ungated.push_back(st::vision::ThreadCpuMs() - t0);
   }
   for (const auto& image : images) {
-    cv::Mat grey;
     const double t0 = st::vision::ThreadCpuMs();
-    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+    const cv::Mat grey = st::vision::InstrumentChannel(image, model->channel);
     const st::vision::HogField field(grey, cv::Rect(0, 0, grey.cols, grey.rows));
     hog.push_back(st::vision::ThreadCpuMs() - t0);
   }

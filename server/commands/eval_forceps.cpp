@@ -49,6 +49,7 @@ int EvalForceps(const std::vector<std::string>& argv) {
       .option("draw", "DIR", "write annotated PNGs here").option("draw-every", "N", "draw every Nth frame", "40")
       .option("appearance", "A", "the sequences' instrument: toy, maryland or random (one drawn per sequence)", "toy")
       .option("train-appearance", "T", "training instruments: toy, or random (domain randomisation, forceps_model.h)", "toy")
+      .option("chroma-weight", "W", "share of R - G in the HOG's grey channel, 0..1 (instrument_channel.h)", "0.5")
       .option("max-red-minus-green", "L", "colour gate of the part hypotheses, 8-bit levels (<= 0 off; see part_candidates.h)", "28")
       .flag("per-frame", "print one line per frame to stderr (errors, region, confidence)");
   args.parse(argv);
@@ -64,6 +65,8 @@ int EvalForceps(const std::vector<std::string>& argv) {
   const std::string train_appearance = args.get("train-appearance");
   if (train_appearance != "toy" && train_appearance != "random") throw st::cli::UsageError("--train-appearance must be toy or random");
   training.randomise_instrument = train_appearance == "random";
+  training.channel.chroma_weight = args.get_double("chroma-weight");
+  if (!(training.channel.chroma_weight >= 0 && training.channel.chroma_weight <= 1)) throw st::cli::UsageError("--chroma-weight must be in [0, 1]");
   const double t0 = st::vision::ThreadCpuMs();
   auto model = std::make_shared<const st::vision::ForcepsModel>(st::vision::TrainForcepsModel(training));
   const double train_ms = st::vision::ThreadCpuMs() - t0;
@@ -84,8 +87,7 @@ int EvalForceps(const std::vector<std::string>& argv) {
                                                                                const st::vision::ForcepsPose& pose, const st::vision::ForcepsFrameScore& score) {
       st::vision::TipEvidence tip_evidence;
       if (score.scored && !seq[static_cast<size_t>(f)].away) {
-        cv::Mat grey;
-        cv::cvtColor(frame.image, grey, cv::COLOR_BGR2GRAY);
+        const cv::Mat grey = st::vision::InstrumentChannel(frame.image, model->channel);
         tip_evidence = st::vision::MeasureTipEvidence(grey, seq[static_cast<size_t>(f)].truth, *model->forest, pose.tip_hypotheses);
         evidence.Add(tip_evidence);
       }

@@ -34,6 +34,7 @@ int EvalForcepsReal(const std::vector<std::string>& argv) {
       .option("fov-deg", "D", "horizontal field of view of the laparoscope, for the 3D jaw model", "70")
       .option("scale", "S", "resize the frames by S before tracking (the detector knows the rendered instrument's pixel size)", "1")
       .option("train-appearance", "T", "training instruments: toy, or random (domain randomisation, forceps_model.h)", "toy")
+      .option("chroma-weight", "W", "share of R - G in the HOG's grey channel, 0..1 (instrument_channel.h)", "0.5")
       .option("max-red-minus-green", "L", "colour gate of the part hypotheses, 8-bit levels (<= 0 off; see part_candidates.h)", "28")
       .option("draw", "OUT", "write every frame with the pose drawn as PNG")
       .flag("per-frame", "print one line per frame to stderr (status, joint, distance to the nearest annotated head)");
@@ -61,6 +62,8 @@ int EvalForcepsReal(const std::vector<std::string>& argv) {
   if (train_appearance != "toy" && train_appearance != "random") throw st::cli::UsageError("--train-appearance must be toy or random");
   st::vision::ForcepsTrainingOptions training;
   training.randomise_instrument = train_appearance == "random";
+  training.channel.chroma_weight = args.get_double("chroma-weight");
+  if (!(training.channel.chroma_weight >= 0 && training.channel.chroma_weight <= 1)) throw st::cli::UsageError("--chroma-weight must be in [0, 1]");
   auto model = std::make_shared<const st::vision::ForcepsModel>(st::vision::TrainForcepsModel(training));
   st::vision::ForcepsTrackerOptions options;
   options.camera = st::vision::PinholeCamera::FromFieldOfView(first.cols, first.rows, fov_deg * M_PI / 180.0);

@@ -20,8 +20,7 @@ TEST_CASE("tip evidence: nearest hypothesis per true tip, forest probability at 
   std::mt19937_64 rng(11);
   const LaparoscopeFrameSpec spec = RandomForcepsFrame(rng, camera);
   const ForcepsTruth truth = ComputeForcepsTruth(camera, spec.scene_from_camera, spec.instruments.front());
-  cv::Mat grey;
-  cv::cvtColor(renderer.Render(spec).image, grey, cv::COLOR_BGR2GRAY);
+  const cv::Mat grey = InstrumentChannel(renderer.Render(spec).image, model.channel);
   const std::vector<Eigen::Vector2d> hypotheses = {truth.left_tip_px + Eigen::Vector2d(3, 4), truth.right_tip_px + Eigen::Vector2d(0, 12)};
   const TipEvidence e = MeasureTipEvidence(grey, truth, *model.forest, hypotheses);
   CHECK(e.nearest_hypothesis_px[0] <= 5.0 + 1e-9);

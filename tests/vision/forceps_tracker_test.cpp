@@ -50,8 +50,7 @@ TEST_CASE("the flat part forest votes exactly as OpenCV's RTrees", "[vision][for
   const LaparoscopeRenderer renderer(camera, ForcepsTissue(9));
   std::mt19937_64 rng(3);
   const LaparoscopeFrame frame = renderer.Render(RandomForcepsFrame(rng, camera));
-  cv::Mat grey;
-  cv::cvtColor(frame.image, grey, cv::COLOR_BGR2GRAY);
+  const cv::Mat grey = InstrumentChannel(frame.image, model->channel);
   const HogField field(grey, cv::Rect(100, 100, 300, 200));
   float f[HogField::kFeatures];
   int compared = 0;

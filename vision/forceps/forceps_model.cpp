@@ -9,6 +9,7 @@
 
 #include "vision/forceps/forceps_scenes.h"
 #include "vision/forceps/forceps_truth.h"
+#include "vision/forceps/instrument_channel.h"
 
 namespace st::vision {
 namespace {
@@ -53,6 +54,7 @@ std::string ForcepsTrainingOptions::Check() const {
   if (views_per_frame < 1 || views_per_frame > 8) return "views_per_frame must be in [1, 8]";
   if (jaw_middle_per_frame < 0) return "jaw_middle_per_frame must not be negative";
   if (background_per_frame < 1 || shaft_per_frame < 1) return "background_per_frame and shaft_per_frame must be positive";
+  if (!(channel.chroma_weight >= 0 && channel.chroma_weight <= 1)) return "channel.chroma_weight must be in [0, 1]";
   if (auto e = forest.Check(); !e.empty()) return "forest: " + e;
   if (auto e = colour_gate.Check(); !e.empty()) return "colour gate: " + e;
   if (auto e = priors.Check(); !e.empty()) return "priors: " + e;
@@ -96,8 +98,7 @@ ForcepsModel TrainForcepsModel(const ForcepsTrainingOptions& options) {
       const cv::Mat bgr = sym.Apply(frame.image), mask = sym.Apply(frame.mask);
       const Eigen::Vector2d left_tip = map(truth.left_tip_px), right_tip = map(truth.right_tip_px), joint = map(truth.joint_px);
       const Eigen::Vector2d shaft_from = map(shaft_from_px), shaft_to = map(shaft_to_px);
-      cv::Mat grey;
-      cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+      const cv::Mat grey = InstrumentChannel(bgr, options.channel);
       const HogField field(grey, cv::Rect(0, 0, grey.cols, grey.rows));
       const cv::Mat gate = InstrumentColourGate(bgr, field, options.colour_gate);
       std::vector<std::pair<int, int>> shaft, jaw_middle, near, grey_tissue, anywhere;
@@ -146,6 +147,7 @@ ForcepsModel TrainForcepsModel(const ForcepsTrainingOptions& options) {
   model.forest = std::make_shared<const PartForest>(samples, label_mat, options.forest);
   model.priors = FitForcepsPriors(shapes, openings, options.priors);
   model.training_patches = n;
+  model.channel = options.channel;
   return model;
 }
 

@@ -18,6 +18,7 @@
 
 #include "vision/forceps/forceps_priors.h"
 #include "vision/forceps/forceps_scenes.h"
+#include "vision/forceps/instrument_channel.h"
 #include "vision/forceps/part_candidates.h"
 #include "vision/forceps/part_forest.h"
 
@@ -53,6 +54,9 @@ struct ForcepsTrainingOptions {
   // rendered frame: what a foreshortened jaw's tip competes with (a point half-way along the other jaw
   // makes a pair of equal image lengths, which the length prior prefers).
   int jaw_middle_per_frame = 32;
+  // The grey channel of the HOG (instrument_channel.h); the model keeps it so that the tracker sees what
+  // the forest was trained on.
+  InstrumentChannelOptions channel;
   PartForestOptions forest;
   ColourGateOptions colour_gate;
   ForcepsPriorsOptions priors;
@@ -62,6 +66,7 @@ struct ForcepsTrainingOptions {
 struct ForcepsModel {
   std::shared_ptr<const PartForest> forest;
   ForcepsPriors priors;
+  InstrumentChannelOptions channel;  // the HOG's grey channel (as trained)
   int training_patches = 0;
 };
 

@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "vision/forceps/instrument_channel.h"
 #include "vision/forceps/jaw_mirror.h"
 #include "vision/forceps/jaw_overlap.h"
 
@@ -264,10 +265,8 @@ ForcepsPose ForcepsTracker::track(const cv::Mat& image) {
   if (image.empty() || image.cols != options_.camera.width || image.rows != options_.camera.height)
     throw std::invalid_argument("forceps tracker: the image must be " + std::to_string(options_.camera.width) + "x" +
                                 std::to_string(options_.camera.height));
-  cv::Mat grey;
-  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  else if (image.type() == CV_8U) grey = image;
-  else throw std::invalid_argument("forceps tracker: the image must be 8-bit BGR or grey");
+  if (image.type() != CV_8UC3 && image.type() != CV_8U) throw std::invalid_argument("forceps tracker: the image must be 8-bit BGR or grey");
+  const cv::Mat grey = InstrumentChannel(image, model_->channel);
   const cv::Rect full(0, 0, grey.cols, grey.rows);
   ForcepsPose pose;
   bool done = false;
