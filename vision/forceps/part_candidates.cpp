@@ -25,6 +25,7 @@ std::string DeadBorderOptions::Check() const {
 std::string ColourGateOptions::Check() const {
   if (!(max_red_minus_green < 256)) return "max_red_minus_green must be below 256";
   if (auto e = dead_border.Check(); !e.empty()) return e;
+  if (auto e = burnt_in_text.Check(); !e.empty()) return e;
   return "";
 }
 
@@ -78,6 +79,10 @@ cv::Mat InstrumentColourGate(const cv::Mat& bgr, const HogField& field, const Co
         if (x < x0 || x > x1 || y < y0 || y > y1) gate.at<uchar>(j, i) = 0;
       }
   }
+  for (const cv::Rect& text : FindBurntInText(bgr, options.burnt_in_text))
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i)
+        if (text.contains(cv::Point(HogField::kGrid * (i + field.i0()), HogField::kGrid * (j + field.j0())))) gate.at<uchar>(j, i) = 0;
   if (options.max_red_minus_green <= 0) return gate;
   const int limit = static_cast<int>(std::floor(options.max_red_minus_green));
   for (int j = 0; j < h; ++j)

@@ -15,6 +15,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "vision/forceps/burnt_in_text.h"
 #include "vision/forceps/hog_field.h"
 #include "vision/forceps/part_forest.h"
 
@@ -67,6 +68,9 @@ struct ColourGateOptions {
   // evaluated: their HOG holds the border's step, which no rendered training patch had (the HOG field
   // replicates the image beyond its edges instead). Applies also when the colour test is disabled.
   DeadBorderOptions dead_border;
+  // Patch centres inside a line of burnt-in text (burnt_in_text.h) are not evaluated: letters make tips.
+  // Applies also when the colour test is disabled.
+  BurntInTextOptions burnt_in_text;
   std::string Check() const;
 };
 
