@@ -4,7 +4,9 @@
 // joint is scored against the head and its joint -> shaft direction against the shaft angle; tips and
 // opening have no truth there. The detector is the one `track --forceps` uses, trained on rendered frames
 // only: this measures how far it carries to a real instrument it has never seen.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -29,7 +31,8 @@ int EvalForcepsReal(const std::vector<std::string>& argv) {
                      "Tracks DIR/frames/*.png in name order with the CRF forceps tracker (detector trained at start-up on "
                      "rendered frames) and scores its joint against the instrument heads of the annotation XML in DIR, "
                      "as eval lap-tracking does (nearest estimate per annotation; a frame without a pose is a miss). "
-                     "Prints JSON {frames, annotations, within_px{10..50}, mean_px, median_px, angle_median_deg, found, fps}.");
+                     "Prints JSON {frames, annotations, within_px{10..50}, mean_px, median_px, angle_median_deg, annotated_frames, "
+                     "frames_within_px{10..50} (per frame, the nearest annotated head: one tracker follows one instrument), found, fps}.");
   args.option("data", "DIR", "folder with frames/*.png and one annotation .xml", std::nullopt, true)
       .option("fov-deg", "D", "horizontal field of view of the laparoscope, for the 3D jaw model", "70")
       .option("scale", "S", "resize the frames by S before tracking (the detector knows the rendered instrument's pixel size)", "1")
@@ -72,6 +75,7 @@ int EvalForcepsReal(const std::vector<std::string>& argv) {
   std::map<long long, std::vector<st::server::LapEstimate>> estimates;
   double seconds = 0;
   int found = 0;
+  std::vector<double> frame_errors_px;  // per annotated frame: the joint to the nearest annotated head
   for (const fs::path& file : frames) {
     const cv::Mat image = read(file);
     if (image.size() != first.size()) throw std::invalid_argument(file.string() + " differs in size from the first frame");
@@ -84,14 +88,15 @@ int EvalForcepsReal(const std::vector<std::string>& argv) {
       const Eigen::Vector2d d = (pose.parts.shaft - pose.parts.joint).normalized();
       list.push_back({pose.parts.joint.x() / scale, pose.parts.joint.y() / scale, d.x(), d.y()});
     }
+    double nearest = -1;
+    const auto heads = truth.find(st::server::LapFrameNumber(file));
+    if (heads != truth.end() && pose.status == st::vision::ForcepsStatus::kOk)
+      for (const auto& h : heads->second) {
+        const double d = std::hypot(pose.parts.joint.x() / scale - h.col, pose.parts.joint.y() / scale - h.row);
+        if (nearest < 0 || d < nearest) nearest = d;
+      }
+    if (heads != truth.end() && !heads->second.empty()) frame_errors_px.push_back(nearest < 0 ? INFINITY : nearest);
     if (args.is_set("per-frame")) {
-      double nearest = -1;
-      const auto heads = truth.find(st::server::LapFrameNumber(file));
-      if (heads != truth.end() && pose.status == st::vision::ForcepsStatus::kOk)
-        for (const auto& h : heads->second) {
-          const double d = std::hypot(pose.parts.joint.x() / scale - h.col, pose.parts.joint.y() / scale - h.row);
-          if (nearest < 0 || d < nearest) nearest = d;
-        }
       std::cerr << file.stem().string() << (pose.status == st::vision::ForcepsStatus::kOk ? " ok" : " lost") << " joint "
                 << pose.parts.joint.x() / scale << " " << pose.parts.joint.y() / scale << " head_px " << nearest << " conf " << pose.confidence
                 << " tips " << pose.tip_hypotheses.size() << "\n";
@@ -104,6 +109,15 @@ int EvalForcepsReal(const std::vector<std::string>& argv) {
   }
   const st::server::LapScore score = st::server::ScoreLapTracking(truth, estimates, {10, 20, 30, 40, 50});
   nlohmann::ordered_json out = st::server::ToJson(score);
+  // One tracker follows one instrument, and the sequence annotates two in many frames: per frame, the joint
+  // against whichever annotated head is nearest, a frame without a pose a miss.
+  nlohmann::ordered_json per_frame;
+  for (int t : {10, 20, 30, 40, 50}) {
+    const auto n = std::count_if(frame_errors_px.begin(), frame_errors_px.end(), [&](double e) { return e <= t; });
+    per_frame[std::to_string(t)] = frame_errors_px.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(frame_errors_px.size());
+  }
+  out["annotated_frames"] = frame_errors_px.size();
+  out["frames_within_px"] = per_frame;
   out["found"] = found;
   out["fps"] = seconds > 0 ? static_cast<double>(frames.size()) / seconds : 0.0;
   std::cout << out.dump() << "\n";
