@@ -18,6 +18,7 @@
 #include "server/cli/args.h"
 #include "server/cli/registry.h"
 #include "server/io/lap_annotations.h"
+#include "vision/endoscope/frangi_tracker.h"
 #include "vision/forceps/forceps_drawing.h"
 #include "vision/forceps/forceps_model.h"
 #include "vision/forceps/forceps_tracker.h"
@@ -25,6 +26,28 @@
 namespace {
 
 namespace fs = std::filesystem;
+
+// The markerless tracker's instrument as a search hint: the one whose head is nearest the last joint, else
+// the most confident; its jaw length in the image from its shaft's width at the tip, as the catalogue's
+// middle jaw to a 5 mm shaft (the tracker does not know which instrument it sees).
+std::optional<st::vision::ForcepsSearchHint> LapTrackerHint(const st::vision::TrackedFrame& frame, const Eigen::Vector2d* last_joint,
+                                                            const st::vision::InstrumentRandomisation& catalogue) {
+  const st::vision::InstrumentTrack* best = nullptr;
+  const auto head = [](const st::vision::InstrumentTrack& t) { return t.head_px.value_or(t.tip_px); };
+  for (const auto& t : frame.instruments) {
+    if (!best) best = &t;
+    else if (last_joint ? (head(t) - *last_joint).norm() < (head(*best) - *last_joint).norm() : t.confidence > best->confidence) best = &t;
+  }
+  if (!best || !(best->axis.dir.norm() > 0.5)) return std::nullopt;
+  st::vision::ForcepsSearchHint hint;
+  hint.head_px = head(*best);
+  hint.towards_handle = best->axis.dir.normalized();
+  const double width_px = std::abs(best->borders[0].signed_distance(best->tip_px) - best->borders[1].signed_distance(best->tip_px));
+  const double jaw_mm = 0.5 * (catalogue.jaw_length_mm[0] + catalogue.jaw_length_mm[1]);
+  const double shaft_mm = catalogue.shaft_radius_mm[0] + catalogue.shaft_radius_mm[1];  // diameter at the middle radius
+  hint.jaw_px = std::isfinite(width_px) ? width_px * jaw_mm / shaft_mm : 0.0;
+  return hint;
+}
 
 int EvalForcepsReal(const std::vector<std::string>& argv) {
   st::cli::Args args("smart-trocar eval forceps-real --data DIR [--fov-deg D] [--scale S] [--train-appearance toy|random] [--draw OUT]",
@@ -39,6 +62,8 @@ int EvalForcepsReal(const std::vector<std::string>& argv) {
       .option("train-appearance", "T", "training instruments: toy, or random (domain randomisation, forceps_model.h)", "toy")
       .option("chroma-weight", "W", "share of R - G in the HOG's grey channel, 0..1 (instrument_channel.h)", "0.5")
       .option("max-red-minus-green", "L", "colour gate of the part hypotheses, 8-bit levels (<= 0 off; see part_candidates.h)", "28")
+      .option("hint", "H", "where to search for a lost instrument first: none, or lap-tracker (the markerless Frangi tracker's "
+              "instrument nearest the last joint, else its most confident one; ForcepsSearchHint)", "none")
       .option("draw", "OUT", "write every frame with the pose drawn as PNG")
       .flag("per-frame", "print one line per frame to stderr (status, joint, distance to the nearest annotated head)");
   args.parse(argv);
@@ -72,6 +97,11 @@ int EvalForcepsReal(const std::vector<std::string>& argv) {
   options.camera = st::vision::PinholeCamera::FromFieldOfView(first.cols, first.rows, fov_deg * M_PI / 180.0);
   options.colour_gate.max_red_minus_green = args.get_double("max-red-minus-green");
   st::vision::ForcepsTracker tracker(model, options);
+  const std::string hint_source = args.get("hint");
+  if (hint_source != "none" && hint_source != "lap-tracker") throw st::cli::UsageError("--hint must be none or lap-tracker");
+  st::vision::FrangiTracker lap_tracker(st::vision::FrangiTrackerOptions{});
+  Eigen::Vector2d last_joint = Eigen::Vector2d::Zero();
+  bool tracking = false;  // last_joint is the last frame's pose
   std::map<long long, std::vector<st::server::LapEstimate>> estimates;
   double seconds = 0;
   int found = 0;
@@ -80,8 +110,12 @@ int EvalForcepsReal(const std::vector<std::string>& argv) {
     const cv::Mat image = read(file);
     if (image.size() != first.size()) throw std::invalid_argument(file.string() + " differs in size from the first frame");
     const auto t0 = std::chrono::steady_clock::now();
-    const st::vision::ForcepsPose pose = tracker.track(image);
+    std::optional<st::vision::ForcepsSearchHint> hint;
+    if (hint_source == "lap-tracker") hint = LapTrackerHint(lap_tracker.track(image), tracking ? &last_joint : nullptr, training.randomisation);
+    const st::vision::ForcepsPose pose = tracker.track(image, hint);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    tracking = pose.status == st::vision::ForcepsStatus::kOk;
+    if (tracking) last_joint = pose.parts.joint;
     auto& list = estimates[st::server::LapFrameNumber(file)];
     if (pose.status == st::vision::ForcepsStatus::kOk) {
       ++found;

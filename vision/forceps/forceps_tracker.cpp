@@ -38,15 +38,15 @@ bool EndsInTissue(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen:
 // log((1 - w) exp(-z^2 / 2) + w): a Gaussian's log-likelihood with an outlier share w, in (ln w, 0].
 double RobustGaussianLog(double z, double w) { return std::log((1.0 - w) * std::exp(-0.5 * z * z) + w); }
 
-// The forest's best tip probability on the grid points within one grid step of px, and where; nullopt
-// outside the field.
-std::optional<PartCandidate> TipAt(const HogField& field, const PartForest& forest, const Eigen::Vector2d& px) {
+// The forest's best probability of `part` on the grid points within one grid step of px, and where;
+// nullopt outside the field.
+std::optional<PartCandidate> PartAt(const HogField& field, const PartForest& forest, const Eigen::Vector2d& px, PartClass part) {
   const int i0 = static_cast<int>(std::lround(px.x() / HogField::kGrid)), j0 = static_cast<int>(std::lround(px.y() / HogField::kGrid));
   std::optional<PartCandidate> best;
   for (int j = j0 - 1; j <= j0 + 1; ++j)
     for (int i = i0 - 1; i <= i0 + 1; ++i) {
       if (i < field.i0() || i >= field.i1() || j < field.j0() || j >= field.j1()) continue;
-      const double p = forest.Probabilities(field, i, j)[static_cast<size_t>(PartClass::kTip)];
+      const double p = forest.Probabilities(field, i, j)[static_cast<size_t>(part)];
       if (!best || p > best->probability) best = PartCandidate{Eigen::Vector2d(HogField::kGrid * i, HogField::kGrid * j), p};
     }
   return best;
@@ -73,6 +73,9 @@ std::string ForcepsTrackerOptions::Check() const {
   if (!(max_mirror_opening_rad > 0 && max_mirror_opening_rad < 3.14)) return "max_mirror_opening_rad must be in (0, pi)";
   if (!(hidden_tip_probability >= 0 && hidden_tip_probability <= 1)) return "hidden_tip_probability must be in [0, 1]";
   if (!(roi_jaw_lengths > 1 && min_roi_px > 50)) return "roi_jaw_lengths must exceed 1 and min_roi_px 50";
+  if (!(hint_shaft_probability >= 0 && hint_shaft_probability <= 1)) return "hint_shaft_probability must be in [0, 1]";
+  for (double k : hint_shaft_jaw_lengths)
+    if (!(k > 0 && k < 10)) return "hint_shaft_jaw_lengths must be in (0, 10)";
   if (!(min_rotation >= 0 && min_rotation < 1 && min_confidence >= 0 && min_confidence < 1)) return "min_rotation and min_confidence must be in [0, 1)";
   return "";
 }
@@ -175,7 +178,7 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
                                          options_.max_mirror_opening_rad)) {
           if ((p - from[k]).norm() < options_.crf.min_part_distance_px) continue;
           const bool known = std::any_of(tips.begin(), tips.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
-          auto tip = known ? std::nullopt : TipAt(field, *model_->forest, p);
+          auto tip = known ? std::nullopt : PartAt(field, *model_->forest, p, PartClass::kTip);
           if (!tip) continue;
           if (TipOverOtherJaw(crf_parts.joint, p, from[k], options_.tip_refinement.half_width_per_length))
             tip = PartCandidate{p, std::max(tip->probability, options_.hidden_tip_probability)};
@@ -226,12 +229,24 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
 }
 
 ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, const cv::Rect& roi, const std::optional<PartPoints>& previous,
-                                   const std::optional<double>& previous_opening_rad) const {
+                                   const std::optional<double>& previous_opening_rad, const ForcepsSearchHint* hint) const {
   ForcepsPose pose;
   pose.roi = roi;
   const HogField field(grey, roi);
   const cv::Mat gate = image.channels() == 3 ? InstrumentColourGate(image, field, options_.colour_gate) : cv::Mat();
-  const PartCandidates candidates = FindPartCandidates(field, *model_->forest, gate, options_.candidates);
+  PartCandidates candidates = FindPartCandidates(field, *model_->forest, gate, options_.candidates);
+  if (hint) {
+    // The hint's shaft: points on its axis behind the head, at least at chance (the hint saw the shaft).
+    const double jaw = hint->jaw_px > 0 ? hint->jaw_px : 0.25 * options_.min_roi_px;
+    for (double k : options_.hint_shaft_jaw_lengths) {
+      const Eigen::Vector2d p = hint->head_px + k * jaw * hint->towards_handle;
+      const bool known = std::any_of(candidates.shafts.begin(), candidates.shafts.end(),
+                                     [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
+      if (known) continue;
+      const auto shaft = PartAt(field, *model_->forest, p, PartClass::kShaft);
+      if (shaft) candidates.shafts.push_back(PartCandidate{p, std::max(shaft->probability, options_.hint_shaft_probability)});
+    }
+  }
   pose.patches = candidates.patches_evaluated;
   for (const auto& t : candidates.tips) pose.tip_hypotheses.push_back(t.px);
   // Edges for the connectivity: the region plus the reach of a jaw beyond it.
@@ -261,7 +276,10 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
   return pose;
 }
 
-ForcepsPose ForcepsTracker::track(const cv::Mat& image) {
+ForcepsPose ForcepsTracker::track(const cv::Mat& image, const std::optional<ForcepsSearchHint>& hint) {
+  if (hint && !(hint->head_px.allFinite() && hint->towards_handle.allFinite() && std::abs(hint->towards_handle.norm() - 1) < 1e-3 &&
+                std::isfinite(hint->jaw_px) && hint->jaw_px >= 0))
+    throw std::invalid_argument("forceps tracker: the search hint needs a finite head, a unit shaft direction and a jaw length >= 0");
   if (image.empty() || image.cols != options_.camera.width || image.rows != options_.camera.height)
     throw std::invalid_argument("forceps tracker: the image must be " + std::to_string(options_.camera.width) + "x" +
                                 std::to_string(options_.camera.height));
@@ -278,6 +296,15 @@ ForcepsPose ForcepsTracker::track(const cv::Mat& image) {
                                   static_cast<int>(side), static_cast<int>(side)) & full;
     if (!roi.empty()) {
       pose = Detect(image, grey, roi, last_->parts, last_->opening_rad);
+      done = pose.status == ForcepsStatus::kOk;
+    }
+  }
+  if (!done && hint) {
+    const double side = std::max(options_.min_roi_px, options_.roi_jaw_lengths * hint->jaw_px);
+    const cv::Rect roi = cv::Rect(static_cast<int>(hint->head_px.x() - 0.5 * side), static_cast<int>(hint->head_px.y() - 0.5 * side),
+                                  static_cast<int>(side), static_cast<int>(side)) & full;
+    if (!roi.empty()) {
+      pose = Detect(image, grey, roi, std::nullopt, std::nullopt, &*hint);
       done = pose.status == ForcepsStatus::kOk;
     }
   }

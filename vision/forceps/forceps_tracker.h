@@ -3,7 +3,9 @@
 // automatic recovery: when a part has no hypothesis in the region, or the chosen configuration's rotation
 // likelihood or consistency is low, the region is widened to the whole frame and the frame is detected
 // again; without a credible configuration there either, the instrument is reported lost and the next frame
-// starts from the whole frame. No manual re-initialisation.
+// starts from the whole frame. No manual re-initialisation. Given a search hint (ForcepsSearchHint: another
+// tracker's or the trocar's idea of where the instrument is), a lost instrument is searched for around the
+// hint's head first, with shaft hypotheses on its axis, and then on the whole frame.
 // The CRF's reading is then judged by the 3D jaw model (forceps_opening.h) when the shaft's edges fix its
 // axis: every pair of tip hypotheses (one hypothesis for closed jaws) gets its best joint and shaft point
 // from the CRF, and the readings near the best CRF score gain the model's likelihood of their parts,
@@ -97,7 +99,23 @@ struct ForcepsTrackerOptions {
   // detected again on the whole image; a found pose whose confidence stays below min_confidence is lost.
   double min_rotation = 0.02;
   double min_confidence = 0.01;
+  // With a search hint, shaft hypotheses on its axis this many jaw lengths behind its head (a quarter of
+  // min_roi_px stands for the jaw when the hint does not know it), each with the forest's shaft
+  // probability there but at least hint_shaft_probability: the hint has seen the shaft, where a real
+  // instrument's coating (unlike the rendered ones the forest learnt) may give no shaft vote at all.
+  // Chance over the four classes, 0.25, makes the CRF's unary 0.
+  std::vector<double> hint_shaft_jaw_lengths = {1.0, 1.5, 2.0};
+  double hint_shaft_probability = 0.25;
   std::string Check() const;
+};
+
+// Where another source expects the instrument when the tracker has lost it: the markerless shaft tracker's
+// head and axis (vision/endoscope), or the trocar's kinematic prior (the instrument's tip and shaft from the
+// trocar camera, projected into the laparoscope image). Image px.
+struct ForcepsSearchHint {
+  Eigen::Vector2d head_px = Eigen::Vector2d::Zero();         // the head's centre (clevis and jaws)
+  Eigen::Vector2d towards_handle = Eigen::Vector2d::UnitX();  // unit image direction of the shaft from the head
+  double jaw_px = 0.0;                                        // expected jaw length in the image; 0 unknown
 };
 
 enum class ForcepsStatus { kOk, kLost };
@@ -120,14 +138,16 @@ class ForcepsTracker {
  public:
   // Throws std::invalid_argument when the options fail Check() or the model has no forest.
   ForcepsTracker(std::shared_ptr<const ForcepsModel> model, ForcepsTrackerOptions options);
-  // bgr: the camera's 8-bit BGR image (or grey) at the camera's size.
-  ForcepsPose track(const cv::Mat& image);
+  // bgr: the camera's 8-bit BGR image (or grey) at the camera's size. hint: where to search first when the
+  // last pose is lost (before the whole frame), and shaft hypotheses there. Throws std::invalid_argument
+  // for a wrong image or a hint without a finite head and a unit direction.
+  ForcepsPose track(const cv::Mat& image, const std::optional<ForcepsSearchHint>& hint = std::nullopt);
   void reset() { last_.reset(); }
 
  private:
   // previous, previous_opening_rad: the last frame's parts and 3D opening when tracking.
   ForcepsPose Detect(const cv::Mat& image, const cv::Mat& grey, const cv::Rect& roi, const std::optional<PartPoints>& previous,
-                     const std::optional<double>& previous_opening_rad) const;
+                     const std::optional<double>& previous_opening_rad, const ForcepsSearchHint* hint = nullptr) const;
   PartPoints Refine(const cv::Mat& image, const PartPoints& parts) const;
   struct Reading {
     ForcepsConfiguration configuration;
