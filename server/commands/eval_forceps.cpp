@@ -70,7 +70,6 @@ int EvalForceps(const std::vector<std::string>& argv) {
   st::vision::ForcepsTrackerOptions options;
   options.camera = st::vision::ForcepsCamera();
   options.colour_gate.max_red_minus_green = args.get_double("max-red-minus-green");
-  st::vision::ForcepsTracker tracker(model, options);
   st::vision::ForcepsSequenceFigures all;
   st::vision::TipEvidenceFigures evidence;
   nlohmann::json per_sequence = nlohmann::json::array();
@@ -80,6 +79,9 @@ int EvalForceps(const std::vector<std::string>& argv) {
     const std::uint64_t sequence_seed = seed * 100 + static_cast<std::uint64_t>(s);
     const auto seq = st::vision::ForcepsSequence(sequence_seed, options.camera, frames, frames / 2,
                                                  st::vision::ForcepsAppearance(args.get("appearance"), sequence_seed));
+    // The tracker knows the instrument's geometry, as the catalogue tells the service.
+    st::vision::SetForcepsInstrument(options, st::vision::InstrumentGeometryOf(seq.front().spec.instruments.front()));
+    st::vision::ForcepsTracker tracker(model, options);
     const auto fig = st::vision::RunForcepsSequence(renderer, seq, tracker, [&](int f, const st::vision::LaparoscopeFrame& frame,
                                                                                const st::vision::ForcepsPose& pose, const st::vision::ForcepsFrameScore& score) {
       st::vision::TipEvidence tip_evidence;
@@ -97,7 +99,8 @@ int EvalForceps(const std::vector<std::string>& argv) {
                   << " jawpx " << (seq[static_cast<size_t>(f)].truth.left_tip_px - seq[static_cast<size_t>(f)].truth.joint_px).norm() << "/"
                   << (seq[static_cast<size_t>(f)].truth.right_tip_px - seq[static_cast<size_t>(f)].truth.joint_px).norm() << " hypL "
                   << Nearest(pose.tip_hypotheses, seq[static_cast<size_t>(f)].truth.left_tip_px) << " hypR "
-                  << Nearest(pose.tip_hypotheses, seq[static_cast<size_t>(f)].truth.right_tip_px) << " pL " << tip_evidence.tip_probability[0]
+                  << Nearest(pose.tip_hypotheses, seq[static_cast<size_t>(f)].truth.right_tip_px) << " hypC "
+                  << Nearest(pose.joint_hypotheses, seq[static_cast<size_t>(f)].truth.joint_px) << " pL " << tip_evidence.tip_probability[0]
                   << " pR " << tip_evidence.tip_probability[1] << " truthLRC " << seq[static_cast<size_t>(f)].truth.left_tip_px.transpose() << " "
                   << seq[static_cast<size_t>(f)].truth.right_tip_px.transpose() << " " << seq[static_cast<size_t>(f)].truth.joint_px.transpose() << (score.scored && !seq[static_cast<size_t>(f)].away ? " scored" : "") << "\n";
       if (!draw || f % draw_every != 0) return;

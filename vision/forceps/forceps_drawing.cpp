@@ -20,6 +20,7 @@ void DrawForcepsPose(cv::Mat& bgr, const ForcepsPose& pose, const ForcepsTruth* 
   }
   // The region's tip hypotheses, to see whether a miss is the forest's (no hypothesis) or the CRF's (a wrong choice).
   for (const auto& h : pose.tip_hypotheses) cv::circle(bgr, Px(h), 6, cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
+  for (const auto& h : pose.joint_hypotheses) cv::circle(bgr, Px(h), 4, cv::Scalar(0, 220, 255), 1, cv::LINE_AA);
   char text[160];
   if (pose.status == ForcepsStatus::kOk) {
     const PartPoints& p = pose.parts;

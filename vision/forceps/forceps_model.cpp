@@ -51,7 +51,7 @@ std::string ForcepsTrainingOptions::Check() const {
   if (!(positive_radius_px > 0 && negative_radius_px > positive_radius_px)) return "need 0 < positive_radius_px < negative_radius_px";
   if (!(edge_on_share >= 0 && edge_on_share <= 1)) return "edge_on_share must be in [0, 1]";
   if (views_per_frame < 1 || views_per_frame > 8) return "views_per_frame must be in [1, 8]";
-  if (jaw_middle_per_frame < 0) return "jaw_middle_per_frame must not be negative";
+  if (jaw_middle_per_frame < 0 || clevis_per_frame < 0) return "jaw_middle_per_frame and clevis_per_frame must not be negative";
   if (background_per_frame < 1 || shaft_per_frame < 1) return "background_per_frame and shaft_per_frame must be positive";
   if (auto e = forest.Check(); !e.empty()) return "forest: " + e;
   if (auto e = colour_gate.Check(); !e.empty()) return "colour gate: " + e;
@@ -90,17 +90,22 @@ ForcepsModel TrainForcepsModel(const ForcepsTrainingOptions& options) {
     const Eigen::Vector3d far = truth.joint_in_camera + 300.0 * axis;
     const Eigen::Vector2d shaft_to_px = far.z() > 1 ? camera.project(far) : camera.project(truth.joint_in_camera + 60.0 * axis);
     const double shaft_radius_px = camera.fx * ins.shaft_radius_mm / truth.joint_in_camera.z();
+    // The clevis' centre line, from the joint to the shaft's end and a patch cell past it.
+    const double clevis_mm = ins.appearance.clevis_length_mm;
+    const Eigen::Vector2d clevis_end_px = camera.project(truth.joint_in_camera + clevis_mm * axis);
+    Eigen::Vector2d clevis_past_px = clevis_end_px;
+    if (clevis_mm > 0) clevis_past_px += options.positive_radius_px * (clevis_end_px - truth.joint_px).normalized();
     for (int v = 0; v < options.views_per_frame; ++v) {
       const ImageSymmetry sym{kSymmetryOrder[v]};
       const auto map = [&](const Eigen::Vector2d& p) { return sym.Apply(p, frame.image.cols, frame.image.rows); };
       const cv::Mat bgr = sym.Apply(frame.image), mask = sym.Apply(frame.mask);
       const Eigen::Vector2d left_tip = map(truth.left_tip_px), right_tip = map(truth.right_tip_px), joint = map(truth.joint_px);
-      const Eigen::Vector2d shaft_from = map(shaft_from_px), shaft_to = map(shaft_to_px);
+      const Eigen::Vector2d shaft_from = map(shaft_from_px), shaft_to = map(shaft_to_px), clevis_to = map(clevis_past_px);
       cv::Mat grey;
       cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
       const HogField field(grey, cv::Rect(0, 0, grey.cols, grey.rows));
       const cv::Mat gate = InstrumentColourGate(bgr, field, options.colour_gate);
-      std::vector<std::pair<int, int>> shaft, jaw_middle, near, grey_tissue, anywhere;
+      std::vector<std::pair<int, int>> shaft, jaw_middle, clevis, near, grey_tissue, anywhere;
       for (int j = field.j0(); j < field.j1(); ++j)
         for (int i = field.i0(); i < field.i1(); ++i) {
           const Eigen::Vector2d p(HogField::kGrid * i, HogField::kGrid * j);
@@ -110,6 +115,9 @@ ForcepsModel TrainForcepsModel(const ForcepsTrainingOptions& options) {
           const double d_jaw = std::min(SegmentDistance(p, joint, left_tip), SegmentDistance(p, joint, right_tip));
           if (d_tip <= options.positive_radius_px) add(field, i, j, PartClass::kTip);
           else if (d_joint <= options.positive_radius_px) add(field, i, j, PartClass::kJoint);
+          else if (clevis_mm > 0 && SegmentDistance(p, joint, clevis_to) <= options.positive_radius_px && d_tip > options.negative_radius_px &&
+                   d_joint > options.negative_radius_px)
+            clevis.emplace_back(i, j);
           else if (SegmentDistance(p, shaft_from, shaft_to) <= options.positive_radius_px) shaft.emplace_back(i, j);
           else if (d_jaw <= options.positive_radius_px && d_tip > options.negative_radius_px && d_joint > options.negative_radius_px)
             jaw_middle.emplace_back(i, j);
@@ -133,6 +141,7 @@ ForcepsModel TrainForcepsModel(const ForcepsTrainingOptions& options) {
       const auto share = [&](int n) { return n / options.views_per_frame + (v < n % options.views_per_frame ? 1 : 0); };
       pick(shaft, share(options.shaft_per_frame), PartClass::kShaft);
       pick(jaw_middle, share(options.jaw_middle_per_frame), PartClass::kBackground);
+      pick(clevis, share(options.clevis_per_frame), PartClass::kBackground);
       const int background = share(options.background_per_frame), third = background / 3;
       pick(near, third, PartClass::kBackground);
       pick(grey_tissue, third, PartClass::kBackground);

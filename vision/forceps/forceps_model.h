@@ -53,6 +53,11 @@ struct ForcepsTrainingOptions {
   // rendered frame: what a foreshortened jaw's tip competes with (a point half-way along the other jaw
   // makes a pair of equal image lengths, which the length prior prefers).
   int jaw_middle_per_frame = 32;
+  // Background patches on the clevis' centre line (frames of instruments with one), farther than
+  // negative_radius_px from tips and joint, up to a patch cell past the shaft's end, per rendered frame:
+  // where the shaft's dark silhouette ends over a clevis looks like the toy's joint (the shaft ending where
+  // steel begins), but the jaws' pivot lies a clevis length further on.
+  int clevis_per_frame = 16;
   PartForestOptions forest;
   ColourGateOptions colour_gate;
   ForcepsPriorsOptions priors;

@@ -67,7 +67,7 @@ std::string ForcepsOpeningOptions::Check() const {
   return "";
 }
 
-std::optional<ShaftWidth> MeasureShaftWidth(const cv::Mat& image, const PartPoints& parts, double max_half_width_px) {
+std::optional<ShaftWidth> MeasureShaftWidth(const cv::Mat& image, const PartPoints& parts, double max_half_width_px, double clevis_jaws) {
   if (image.empty() || (image.type() != CV_8UC3 && image.type() != CV_8U)) throw std::invalid_argument("shaft width: the image must be 8-bit BGR or grey");
   const Eigen::Vector2d cs = parts.shaft - parts.joint;
   if (cs.norm() < 1e-6) return std::nullopt;
@@ -75,7 +75,7 @@ std::optional<ShaftWidth> MeasureShaftWidth(const cv::Mat& image, const PartPoin
   const double jaw = std::max((parts.left - parts.joint).norm(), (parts.right - parts.joint).norm());
   std::vector<ShaftWidth> widths;
   for (double along : {1.0, 1.2, 1.4}) {
-    const Eigen::Vector2d q = parts.joint + along * jaw * u;
+    const Eigen::Vector2d q = parts.joint + (along + clevis_jaws) * jaw * u;
     if (const auto at = ShaftProfileEdges(image, q, u, n, static_cast<int>(max_half_width_px), 4.0))
       widths.push_back({at->y() - at->x(), q + 0.5 * (at->x() + at->y()) * n});
   }
@@ -89,7 +89,7 @@ std::optional<ForcepsOpening> FitForcepsOpening(const cv::Mat& image, const Pinh
   if (auto e = options.Check(); !e.empty()) throw std::invalid_argument("forceps opening: " + e);
   const double L = options.jaw_length_mm, radius = options.shaft.shaft_radius_mm;
   const auto shaft_axis = MeasureShaftAxis(image, camera, parts, options.shaft);
-  const auto width = shaft_axis ? std::nullopt : MeasureShaftWidth(image, parts, options.shaft.max_half_width_px);
+  const auto width = shaft_axis ? std::nullopt : MeasureShaftWidth(image, parts, options.shaft.max_half_width_px, options.shaft.clevis_jaws);
   if (!shaft_axis && (!width || width->width_px < 2)) return std::nullopt;
   // Edge points as homogeneous normalised image points, per side.
   std::vector<Eigen::Vector3d> edge_points[2];

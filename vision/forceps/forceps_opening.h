@@ -65,7 +65,7 @@ struct ForcepsOpening {
 };
 
 // The shaft's image width across the line joint -> shaft point, 1-1.4 jaw lengths (|C T| max) behind the
-// joint: the distance between the strongest steps on both sides, sub-pixel, of R - G on a colour image (a
+// joint, and clevis_jaws (ShaftAxisOptions) further: the distance between the strongest steps on both sides, sub-pixel, of R - G on a colour image (a
 // steel or black instrument is grey, tissue, blood, vessels and fat are red or yellow, and the shaft's
 // specular stripe is grey too, so it makes no step), of the grey level on a grey one. The median of three
 // profiles; nullopt when no step is found.
@@ -73,7 +73,7 @@ struct ShaftWidth {
   double width_px = 0.0;
   Eigen::Vector2d at_px = Eigen::Vector2d::Zero();  // the centre line point where it was measured
 };
-std::optional<ShaftWidth> MeasureShaftWidth(const cv::Mat& image, const PartPoints& parts, double max_half_width_px);
+std::optional<ShaftWidth> MeasureShaftWidth(const cv::Mat& image, const PartPoints& parts, double max_half_width_px, double clevis_jaws = 0.0);
 
 // image: 8-bit BGR (or grey). previous_opening_rad: the last frame's opening, to choose between equal fits.
 // Throws std::invalid_argument when the options fail Check(). nullopt when the shaft width is not measurable.

@@ -37,15 +37,15 @@ bool EndsInTissue(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen:
 // log((1 - w) exp(-z^2 / 2) + w): a Gaussian's log-likelihood with an outlier share w, in (ln w, 0].
 double RobustGaussianLog(double z, double w) { return std::log((1.0 - w) * std::exp(-0.5 * z * z) + w); }
 
-// The forest's best tip probability on the grid points within one grid step of px, and where; nullopt
-// outside the field.
-std::optional<PartCandidate> TipAt(const HogField& field, const PartForest& forest, const Eigen::Vector2d& px) {
+// The forest's best probability of part c on the grid points within one grid step of px, and where;
+// nullopt outside the field.
+std::optional<PartCandidate> PartAt(const HogField& field, const PartForest& forest, const Eigen::Vector2d& px, PartClass c) {
   const int i0 = static_cast<int>(std::lround(px.x() / HogField::kGrid)), j0 = static_cast<int>(std::lround(px.y() / HogField::kGrid));
   std::optional<PartCandidate> best;
   for (int j = j0 - 1; j <= j0 + 1; ++j)
     for (int i = i0 - 1; i <= i0 + 1; ++i) {
       if (i < field.i0() || i >= field.i1() || j < field.j0() || j >= field.j1()) continue;
-      const double p = forest.Probabilities(field, i, j)[static_cast<size_t>(PartClass::kTip)];
+      const double p = forest.Probabilities(field, i, j)[static_cast<size_t>(c)];
       if (!best || p > best->probability) best = PartCandidate{Eigen::Vector2d(HogField::kGrid * i, HogField::kGrid * j), p};
     }
   return best;
@@ -53,8 +53,20 @@ std::optional<PartCandidate> TipAt(const HogField& field, const PartForest& fore
 
 }  // namespace
 
+void SetForcepsInstrument(ForcepsTrackerOptions& options, const ForcepsInstrumentGeometry& g) {
+  if (auto e = g.Check(); !e.empty()) throw std::invalid_argument("forceps instrument: " + e);
+  options.instrument = g;
+  options.opening.jaw_length_mm = g.jaw_length_mm;
+  options.opening.shaft.shaft_radius_mm = g.shaft_radius_mm;
+  options.opening.shaft.clevis_jaws = g.clevis_length_mm / g.jaw_length_mm;
+  options.tip_refinement.half_width_per_length = g.MeanJawRadiusMm() / g.jaw_length_mm;
+  options.tip_refinement.tip_radius_per_length = g.jaw_radius_at_tip_mm / g.jaw_length_mm;
+  options.overlap.half_width_per_length = g.MeanJawRadiusMm() / g.jaw_length_mm;
+}
+
 std::string ForcepsTrackerOptions::Check() const {
   if (auto e = camera.Check(); !e.empty()) return "camera: " + e;
+  if (auto e = instrument.Check(); !e.empty()) return "instrument: " + e;
   if (auto e = candidates.Check(); !e.empty()) return "candidates: " + e;
   if (auto e = colour_gate.Check(); !e.empty()) return "colour gate: " + e;
   if (auto e = connectivity.Check(); !e.empty()) return "connectivity: " + e;
@@ -174,7 +186,7 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
                                          options_.max_mirror_opening_rad)) {
           if ((p - from[k]).norm() < options_.crf.min_part_distance_px) continue;
           const bool known = std::any_of(tips.begin(), tips.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
-          auto tip = known ? std::nullopt : TipAt(field, *model_->forest, p);
+          auto tip = known ? std::nullopt : PartAt(field, *model_->forest, p, PartClass::kTip);
           if (!tip) continue;
           if (TipOverOtherJaw(crf_parts.joint, p, from[k], options_.tip_refinement.half_width_per_length))
             tip = PartCandidate{p, std::max(tip->probability, options_.hidden_tip_probability)};
@@ -190,6 +202,17 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
       if (!known) tips.push_back(PartCandidate{*p, options_.hidden_tip_probability});
     }
   }
+  std::vector<PartCandidate> joints = candidates.joints;
+  if (options_.propose_clevis_joints && options_.instrument.clevis_length_mm > 0)
+    for (const auto& c : candidates.joints) {
+      const Eigen::Vector3d ahead = AxisPointNearestRay(*axis, options_.camera.ray(c.px)) - options_.instrument.clevis_length_mm * axis->axis_in_camera;
+      if (ahead.z() < 1) continue;
+      const Eigen::Vector2d p = options_.camera.project(ahead);
+      const bool known = std::any_of(joints.begin(), joints.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
+      if (known) continue;
+      const auto there = PartAt(field, *model_->forest, p, PartClass::kJoint);
+      joints.push_back(PartCandidate{p, std::max(c.probability, there ? there->probability : 0.0)});
+    }
   struct Scored {
     ForcepsConfiguration configuration;
     double crf = 0;
@@ -201,7 +224,10 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
       pair.tips = a == b ? std::vector<PartCandidate>{tips[a]} : std::vector<PartCandidate>{tips[a], tips[b]};
       ForcepsCrfOptions o = options_.crf;
       o.require_open = a != b;
-      if (auto c = InferForcepsPose(pair, edges, model_->priors, roi_side, previous, o)) readings.push_back({*c, crf_score(*c)});
+      for (const auto& joint : joints) {
+        pair.joints = {joint};
+        if (auto c = InferForcepsPose(pair, edges, model_->priors, roi_side, previous, o)) readings.push_back({*c, crf_score(*c)});
+      }
     }
   std::sort(readings.begin(), readings.end(), [](const Scored& x, const Scored& y) { return x.crf > y.crf; });
   const double top = std::max(crf_score(crf_best), readings.empty() ? -1e300 : readings.front().crf);
@@ -233,6 +259,7 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
   const PartCandidates candidates = FindPartCandidates(field, *model_->forest, gate, options_.candidates);
   pose.patches = candidates.patches_evaluated;
   for (const auto& t : candidates.tips) pose.tip_hypotheses.push_back(t.px);
+  for (const auto& c : candidates.joints) pose.joint_hypotheses.push_back(c.px);
   // Edges for the connectivity: the region plus the reach of a jaw beyond it.
   const int pad = 40;
   const EdgeMap edges(grey, cv::Rect(roi.x - pad, roi.y - pad, roi.width + 2 * pad, roi.height + 2 * pad), options_.connectivity);

@@ -35,6 +35,7 @@
 #include "vision/forceps/forceps_crf.h"
 #include "vision/forceps/forceps_model.h"
 #include "vision/forceps/forceps_opening.h"
+#include "vision/forceps/instrument_geometry.h"
 #include "vision/forceps/jaw_overlap.h"
 #include "vision/forceps/part_candidates.h"
 #include "vision/forceps/tip_refinement.h"
@@ -43,6 +44,9 @@ namespace st::vision {
 
 struct ForcepsTrackerOptions {
   PinholeCamera camera;
+  // The instrument's geometry (catalogue): set it with SetForcepsInstrument, which derives the stages'
+  // geometry (the 3D jaw model's lengths, the jaws' image widths, the shaft's stations) from it too.
+  ForcepsInstrumentGeometry instrument;
   PartCandidatesOptions candidates;
   ColourGateOptions colour_gate;  // used on colour frames
   ConnectivityOptions connectivity;
@@ -97,8 +101,19 @@ struct ForcepsTrackerOptions {
   // detected again on the whole image; a found pose whose confidence stays below min_confidence is lost.
   double min_rotation = 0.02;
   double min_confidence = 0.01;
+  // Whether a joint hypothesis is also proposed a clevis length ahead of itself along the shaft's measured
+  // axis, with its probability (or the forest's joint probability there, if higher), when the instrument
+  // has a clevis: where the shaft's silhouette ends looks like the toy's joint (its shaft ends at the jaws),
+  // and the forest fires there; the pivot lies instrument.clevis_length_mm further on, where the forest's
+  // joint vote may be weak (the clevis narrows into the jaws without a step). The 3D jaw model judges both.
+  bool propose_clevis_joints = true;
   std::string Check() const;
 };
+
+// options.instrument = geometry, and the stages' geometry from it: the 3D jaw model's jaw length and shaft
+// radius, the jaws' mean and tip half-widths per jaw length for the tip refinement and the jaw overlap,
+// and the shaft's stations moved back by the clevis. Throws std::invalid_argument when geometry fails Check().
+void SetForcepsInstrument(ForcepsTrackerOptions& options, const ForcepsInstrumentGeometry& geometry);
 
 enum class ForcepsStatus { kOk, kLost };
 
@@ -114,6 +129,7 @@ struct ForcepsPose {
   cv::Rect roi;                       // the region of the final detection
   int patches = 0;                    // forest evaluations this frame
   std::vector<Eigen::Vector2d> tip_hypotheses;  // the region's tip hypotheses (for drawing and diagnosis)
+  std::vector<Eigen::Vector2d> joint_hypotheses;  // and its joint hypotheses
 };
 
 class ForcepsTracker {

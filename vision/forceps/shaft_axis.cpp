@@ -50,6 +50,7 @@ std::string ShaftAxisOptions::Check() const {
   if (!(shaft_radius_mm > 0.2)) return "shaft_radius_mm must exceed 0.2";
   if (!(max_half_width_px > 3)) return "max_half_width_px must exceed 3";
   if (!(first_station_jaws > 0 && last_station_jaws > first_station_jaws && station_step_jaws > 0)) return "stations must be positive and increasing";
+  if (!(clevis_jaws >= 0 && clevis_jaws < 3)) return "clevis_jaws must be in [0, 3)";
   if (!(min_jaw_px > 0 && min_step > 0 && max_edge_residual_px > 0)) return "min_jaw_px, min_step and max_edge_residual_px must be positive";
   if (min_stations < 2 || !(min_span_px >= 0)) return "min_stations must be at least 2 and min_span_px not negative";
   return "";
@@ -96,7 +97,7 @@ std::optional<ShaftEdges> FindShaftEdges(const cv::Mat& image, const PartPoints&
   ShaftEdges edges;
   bool first = true;
   for (double along = options.first_station_jaws; along <= options.last_station_jaws + 1e-9; along += options.station_step_jaws) {
-    const Eigen::Vector2d q = parts.joint + along * jaw * u;
+    const Eigen::Vector2d q = parts.joint + (along + options.clevis_jaws) * jaw * u;
     const auto at = ShaftProfileEdges(image, q, u, n, half, options.min_step);
     if (!at) continue;
     edges.side_px[0].push_back(q + at->x() * n);

@@ -36,6 +36,10 @@ struct ShaftAxisOptions {
   // `eval forceps` seeds 1-8, every 3rd frame with the true parts: axis measured in 1364 rather than 1173 of
   // 1389 frames, direction error median 0.22 rather than 0.30 deg, p90 1.3 rather than 1.8 deg).
   double first_station_jaws = 0.6, last_station_jaws = 4.0, station_step_jaws = 0.15;
+  // The clevis' length in jaw lengths (instrument_geometry.h; 0 without one): the shaft's silhouette starts
+  // that much further behind the joint, so every station moves back by it (a clevis is narrower than the
+  // shaft and tapers, and its edges would bend the lines).
+  double clevis_jaws = 0.0;
   double min_jaw_px = 20.0;
   // Smallest step of the profile channel, 8-bit levels, for an edge.
   double min_step = 4.0;

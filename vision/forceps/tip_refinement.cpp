@@ -36,8 +36,7 @@ Eigen::Vector2d Refine(const cv::Mat& bgr, const Eigen::Vector2d& joint, const E
     }
   }
   if (end < 0 || tissue < 2) return tip;
-  const double half_width = std::max(1.5, o.half_width_per_length * end);
-  const double s = end - half_width;
+  const double s = end - std::max(1.5, o.tip_radius_per_length * end);
   if (std::abs(s - len) > o.max_shift * len) return tip;
   return joint + s * u;
 }
@@ -46,7 +45,8 @@ Eigen::Vector2d Refine(const cv::Mat& bgr, const Eigen::Vector2d& joint, const E
 
 std::string TipRefinementOptions::Check() const {
   if (!(max_red_minus_green > 0 && max_red_minus_green < 256)) return "max_red_minus_green must be in (0, 256)";
-  if (!(half_width_per_length >= 0 && half_width_per_length < 0.5)) return "half_width_per_length must be in [0, 0.5)";
+  if (!(half_width_per_length >= 0 && half_width_per_length < 0.5 && tip_radius_per_length >= 0 && tip_radius_per_length < 0.5))
+    return "half_width_per_length and tip_radius_per_length must be in [0, 0.5)";
   if (!(max_shift > 0 && max_shift < 2)) return "max_shift must be in (0, 2)";
   return "";
 }

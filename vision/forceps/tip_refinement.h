@@ -2,7 +2,7 @@
 // sometimes fires part-way along a long jaw; the jaw itself is a grey (steel) run on red tissue, so the
 // end is found by walking from the joint through the tip hypothesis, along the line joint -> tip, to where
 // R - G (mean over 3 px across the line) rises above the colour gate's limit, and backing off by the jaw's
-// half-width (the renderer's and the truth's tip is the centre of the jaw's rounded end). The move is
+// radius at the tip (the renderer's and the truth's tip is the centre of the jaw's rounded end). The move is
 // accepted only when it stays within max_shift of the hypothesis, in jaw lengths.
 // A tip that lies over the other jaw in the image is left where it is: with the jaws' plane near edge-on
 // (or one jaw foreshortened towards the camera) the shorter jaw ends over the longer one, and the grey run
@@ -22,9 +22,13 @@ namespace st::vision {
 struct TipRefinementOptions {
   // R - G above which a pixel is tissue, 8-bit levels (the colour gate's limit).
   double max_red_minus_green = 28.0;
-  // Jaw half-width as a share of the jaw's image length (the renderer: 0.45 x 2.5 mm over 12 mm = 0.094),
-  // at least 1.5 px.
+  // Jaw half-width as a share of the jaw's image length, at least 1.5 px: the mean over the jaw, for whether
+  // a tip lies over the other jaw (the toy grasper: 0.45 x 2.5 mm over 12 mm = 0.094), and at the tip, by
+  // which the tip (the centre of the jaw's rounded end) lies short of the jaw's end on the tissue (the same
+  // for the toy's untapered jaws, a third of it for a dissector's). SetForcepsInstrument
+  // (forceps_tracker.h) sets both from the instrument's geometry.
   double half_width_per_length = 0.094;
+  double tip_radius_per_length = 0.094;
   // Largest accepted move, jaw lengths.
   double max_shift = 0.6;
   std::string Check() const;
