@@ -48,7 +48,7 @@ int EvalForceps(const std::vector<std::string>& argv) {
       .option("train-frames", "N", "rendered training frames", "120").option("seed", "S", "sequence seed", "1")
       .option("draw", "DIR", "write annotated PNGs here").option("draw-every", "N", "draw every Nth frame", "40")
       .option("appearance", "A", "the sequences' instrument: toy, maryland or random (one drawn per sequence)", "toy")
-      .option("train-appearance", "T", "training instruments: toy, or random (domain randomisation, forceps_model.h)", "toy")
+      .option("train-appearance", "T", "training instruments: random (domain randomisation, forceps_model.h), or toy", "random")
       .option("max-red-minus-green", "L", "colour gate of the part hypotheses, 8-bit levels (<= 0 off; see part_candidates.h)", "28")
       .flag("per-frame", "print one line per frame to stderr (errors, region, confidence)");
   args.parse(argv);

@@ -34,13 +34,15 @@ struct ForcepsTrainingOptions {
   // Share of training frames with the jaws near edge-on (see RandomForcepsFrame).
   double edge_on_share = 0.0;
   // Domain randomisation: every training frame draws its instrument's jaw length, shaft radius and
-  // appearance and the camera's blur, noise, gain and compression from `randomisation`
-  // (forceps_scenes.h), so that the forest carries over to instruments other than the renderer's toy
-  // grasper. Off: every frame shows the toy grasper through the standard video imaging. Off by default: on
-  // the toy's renders (eval forceps --seed 1..4) it cost 0.01-0.04 of both tips within 10 px
-  // (0.960 / 0.937 / 0.930 / 0.962 -> 0.940 / 0.927 / 0.898 / 0.925) and lifted a Maryland dissector's
-  // renders (--appearance maryland, seed 1) from 0.13 to 0.22 only; on the real sequence the difference is
-  // within one process' noise.
+  // appearance (clevis, tapered jaws, levels, tints) and the camera's blur, noise, gain and compression from
+  // `randomisation` (forceps_scenes.h), so that the forest carries over to instruments other than the
+  // renderer's toy grasper. Off: every frame shows the toy grasper through the standard video imaging.
+  // With the tracker given the instrument's geometry (SetForcepsInstrument), on eval forceps --seed 1 it
+  // lifts both tips within 10 px from 0.30 to 0.73 on a Maryland dissector's renders (--appearance
+  // maryland) and from 0.42 to 0.84 on random instruments, at 0.968 -> 0.946 on the toy's; eval forceps
+  // trains so by default. Still off by default here, for track --forceps: with it, the toy sequence of
+  // tests/server/track_forceps_command_test.cpp loses 14 of 150 frames and one misread opening makes
+  // analyze --gripper count 2 grasps rather than 1.
   bool randomise_instrument = false;
   InstrumentRandomisation randomisation;
   double positive_radius_px = 4.0;

@@ -55,6 +55,11 @@ double Minimise(Eigen::Matrix<double, N, 1>& x, const Residuals& residuals, int 
   return cost;
 }
 
+// The r_t residual above, px.
+double OpeningPrior(const ForcepsOpeningOptions& o, double t) {
+  return o.opening_prior_px_per_rad * t + o.beyond_max_px_per_rad * std::max(0.0, t - o.max_opening_rad);
+}
+
 }  // namespace
 
 std::string ForcepsOpeningOptions::Check() const {
@@ -63,6 +68,8 @@ std::string ForcepsOpeningOptions::Check() const {
   if (!(edge_weight > 0)) return "edge_weight must be positive";
   if (iterations < 1) return "iterations must be positive";
   if (!(opening_prior_px_per_rad >= 0)) return "opening_prior_px_per_rad must not be negative";
+  if (!(max_opening_rad > 0 && max_opening_rad < kPi && beyond_max_px_per_rad >= 0))
+    return "max_opening_rad must be in (0, pi) and beyond_max_px_per_rad not negative";
   if (!(equal_fit_rms_px >= 0)) return "equal_fit_rms_px must not be negative";
   return "";
 }
@@ -130,7 +137,7 @@ std::optional<ForcepsOpening> FitForcepsOpening(const cv::Mat& image, const Pinh
       if (e0.z() < 1 || e1.z() < 1) return r;
       r[i++] = (camera.project(e0) - camera.project(e1)).norm() - width->width_px;
     }
-    r[i] = options.opening_prior_px_per_rad * t;
+    r[i] = OpeningPrior(options, t);
     return r;
   };
   // Starts: the axis from the edges (else from the image direction joint -> shaft, tilted towards or away
@@ -206,7 +213,7 @@ std::optional<JawModelFit> FitJawModelOnAxis(const PinholeCamera& camera, const 
     r.segment<2>(0) = camera.project(J) - parts.joint;
     r.segment<2>(2) = camera.project(g.jaw_tip[0]) - parts.left;
     r.segment<2>(4) = camera.project(g.jaw_tip[1]) - parts.right;
-    r[6] = options.opening_prior_px_per_rad * t;
+    r[6] = OpeningPrior(options, t);
     return r;
   };
   const double image_angle = std::abs(PartAngles(parts)[1] - PartAngles(parts)[0]);

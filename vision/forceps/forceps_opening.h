@@ -5,7 +5,8 @@
 //   r_C = pi(J) - C,  r_k = pi(J + L u_k(a, roll, t)) - T_k  (k = both tips),          [parts, px]
 //   r_e = w_e * distance of edge point e of the shaft's silhouette from the image line of the plane through
 //         the camera centre tangent to the cylinder (J, a, r) on e's side                  [edges, px]
-//   r_t = k t  (a weak prior towards closed jaws that decides the edge-on case).
+//   r_t = k t + k_max max(0, t - t_max)  (a weak prior towards closed jaws that decides the edge-on
+//         case, and the hinge's widest opening t_max).
 // The edges (shaft_axis.h) fix the axis line, including its tilt towards or away from the camera, by
 // perspective; the tips then have roll and opening left, 2 parameters for 4 coordinates, so the parts'
 // residual tests whether two tip positions are a forceps at all (a point in the middle of closed jaws is
@@ -42,6 +43,12 @@ struct ForcepsOpeningOptions {
   // Weak pull towards closed jaws, px of residual per rad of opening: when the jaws' plane is seen edge-on
   // both tips project to one point whatever the opening, and closed is then the likelier reading.
   double opening_prior_px_per_rad = 0.3;
+  // The instrument's widest opening, rad (instrument_geometry.h), and the residual per rad beyond it, px:
+  // jaws wider than the hinge allows are no reading, yet without the bound a point where the shaft's
+  // silhouette ends (before a clevis) and one at the pivot fit as jaws opened near 90-100 degrees seen
+  // edge-on, both tips in line with the axis at cos(t/2) of the jaw length.
+  double max_opening_rad = 1.2;
+  double beyond_max_px_per_rad = 30.0;
   // Fits from different starts whose rms residuals differ by less than this, px, explain the parts equally
   // well (the mirror solutions of a foreshortened view: jaws tilted towards or away from the camera); among
   // them the opening nearest the previous frame's is taken, as the jaws move little between frames.

@@ -59,6 +59,8 @@ void SetForcepsInstrument(ForcepsTrackerOptions& options, const ForcepsInstrumen
   options.opening.jaw_length_mm = g.jaw_length_mm;
   options.opening.shaft.shaft_radius_mm = g.shaft_radius_mm;
   options.opening.shaft.clevis_jaws = g.clevis_length_mm / g.jaw_length_mm;
+  options.opening.max_opening_rad = g.max_opening_rad;
+  options.max_mirror_opening_rad = g.max_opening_rad;
   options.tip_refinement.half_width_per_length = g.MeanJawRadiusMm() / g.jaw_length_mm;
   options.tip_refinement.tip_radius_per_length = g.jaw_radius_at_tip_mm / g.jaw_length_mm;
   options.overlap.half_width_per_length = g.MeanJawRadiusMm() / g.jaw_length_mm;
@@ -172,8 +174,31 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     }
     return term;
   };
+  // The point a clevis length ahead of a joint hypothesis, on the axis (nullopt without a clevis).
+  const bool clevis = options_.instrument.clevis_length_mm > 0;
+  const auto clevis_ahead = [&](const Eigen::Vector2d& joint_px) -> std::optional<Eigen::Vector3d> {
+    if (!clevis) return std::nullopt;
+    const Eigen::Vector3d ahead = AxisPointNearestRay(*axis, options_.camera.ray(joint_px)) - options_.instrument.clevis_length_mm * axis->axis_in_camera;
+    if (ahead.z() < 1) return std::nullopt;
+    return ahead;
+  };
   std::vector<PartCandidate> tips = candidates.tips;
   if (options_.propose_mirror_tips) {
+    const auto propose = [&](const Eigen::Vector3d& joint, const Eigen::Vector2d& joint_px, const Eigen::Vector2d& from) {
+      for (const auto& p : MirrorTipPx(options_.camera, joint, axis->axis_in_camera, options_.opening.jaw_length_mm, from, options_.max_mirror_opening_rad)) {
+        if ((p - from).norm() < options_.crf.min_part_distance_px) continue;
+        const bool known = std::any_of(tips.begin(), tips.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
+        auto tip = known ? std::nullopt : PartAt(field, *model_->forest, p, PartClass::kTip);
+        if (!tip) continue;
+        // A predicted tip over the other jaw shows no end of its own; one where a jaw ends in tissue does,
+        // though a slim tapered tip's few grey pixels may leave the forest's vote low.
+        if (TipOverOtherJaw(joint_px, p, from, options_.tip_refinement.half_width_per_length) ||
+            (options_.mirror_tip_ending_in_tissue && EndsInTissue(image, joint_px, p, options_.colour_gate.max_red_minus_green) &&
+             !EndsInTissue(image, joint_px, joint_px + 0.75 * (p - joint_px), options_.colour_gate.max_red_minus_green)))
+          tip = PartCandidate{p, std::max(tip->probability, options_.hidden_tip_probability)};
+        if (tip->probability >= options_.candidates.min_probability) tips.push_back(*tip);
+      }
+    };
     // The joint on the axis both from the CRF reading's fit and from the joint's image point: a closed
     // reading of open jaws moves the fit's joint along the axis until the long tip fits closed jaws, and the
     // mirror from there falls back onto the long tip; the joint's image point (the end of the shaft,
@@ -181,17 +206,14 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     const Eigen::Vector3d joints[2] = {crf_fit->joint_in_camera, AxisPointNearestRay(*axis, options_.camera.ray(crf_parts.joint))};
     const Eigen::Vector2d from[2] = {crf_parts.left, crf_parts.right};
     for (int k = 0; k < (crf_best.closed ? 1 : 2); ++k)
-      for (const Eigen::Vector3d& joint : joints)
-        for (const auto& p : MirrorTipPx(options_.camera, joint, axis->axis_in_camera, options_.opening.jaw_length_mm, from[k],
-                                         options_.max_mirror_opening_rad)) {
-          if ((p - from[k]).norm() < options_.crf.min_part_distance_px) continue;
-          const bool known = std::any_of(tips.begin(), tips.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
-          auto tip = known ? std::nullopt : PartAt(field, *model_->forest, p, PartClass::kTip);
-          if (!tip) continue;
-          if (TipOverOtherJaw(crf_parts.joint, p, from[k], options_.tip_refinement.half_width_per_length))
-            tip = PartCandidate{p, std::max(tip->probability, options_.hidden_tip_probability)};
-          if (tip->probability >= options_.candidates.min_probability) tips.push_back(*tip);
-        }
+      for (const Eigen::Vector3d& joint : joints) propose(joint, crf_parts.joint, from[k]);
+    // A CRF joint where the shaft's silhouette ends has its tips at the pivot (the clevis read as closed
+    // jaws), whose mirrors say nothing: the tips are mirrored about the pivot a clevis length ahead, from
+    // every tip hypothesis (the forest misses a slim tapered tip more often than a broad one).
+    if (const auto pivot = clevis_ahead(crf_parts.joint)) {
+      const Eigen::Vector2d pivot_px = options_.camera.project(*pivot);
+      for (const auto& t : candidates.tips) propose(*pivot, pivot_px, t.px);
+    }
   }
   if (options_.propose_overlap_tips) {
     const Eigen::Vector2d from[2] = {crf_parts.left, crf_parts.right};
@@ -203,11 +225,11 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     }
   }
   std::vector<PartCandidate> joints = candidates.joints;
-  if (options_.propose_clevis_joints && options_.instrument.clevis_length_mm > 0)
+  if (options_.propose_clevis_joints)
     for (const auto& c : candidates.joints) {
-      const Eigen::Vector3d ahead = AxisPointNearestRay(*axis, options_.camera.ray(c.px)) - options_.instrument.clevis_length_mm * axis->axis_in_camera;
-      if (ahead.z() < 1) continue;
-      const Eigen::Vector2d p = options_.camera.project(ahead);
+      const auto ahead = clevis_ahead(c.px);
+      if (!ahead) continue;
+      const Eigen::Vector2d p = options_.camera.project(*ahead);
       const bool known = std::any_of(joints.begin(), joints.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
       if (known) continue;
       const auto there = PartAt(field, *model_->forest, p, PartClass::kJoint);
@@ -231,7 +253,7 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     }
   std::sort(readings.begin(), readings.end(), [](const Scored& x, const Scored& y) { return x.crf > y.crf; });
   const double top = std::max(crf_score(crf_best), readings.empty() ? -1e300 : readings.front().crf);
-  Reading best{crf_best, crf_parts};
+  Reading best{crf_best, crf_parts, crf_fit->rms_px};
   double best_score = crf_score(crf_best) + model_term(*crf_fit, crf_parts);
   int fitted = 0;
   for (const auto& r : readings) {
@@ -245,7 +267,7 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     const auto fit = FitJawModelOnAxis(options_.camera, *axis, parts, options_.opening);
     if (!fit) continue;
     const double score = r.crf + model_term(*fit, parts);
-    if (score > best_score) best = Reading{r.configuration, parts}, best_score = score;
+    if (score > best_score) best = Reading{r.configuration, parts, fit->rms_px}, best_score = score;
   }
   return best;
 }
@@ -267,10 +289,12 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
   auto best = InferForcepsPose(candidates, edges, model_->priors, roi_side, previous, options_.crf);
   if (!best) return pose;
   pose.parts = Refine(image, best->parts);
+  bool model_fits = false;
   if (image.channels() == 3) {
     if (auto r = Rerank(*best, pose.parts, candidates, field, edges, roi_side, image, previous, previous_opening_rad)) {
       best = r->configuration, pose.parts = r->parts;
       pose.axis_from_edges = true;
+      model_fits = options_.model_fit_accepts && r->fit_rms_px <= options_.max_opening_fit_rms_px;
     } else if (best->closed) {
       if (auto open = OpenAlternative(*best, candidates, edges, roi_side, image, previous)) best = open->configuration, pose.parts = open->parts;
     }
@@ -281,9 +305,8 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
   pose.image_opening_rad = std::abs(theta[1] - theta[0]);
   pose.opening_rad = pose.image_opening_rad;
   pose.confidence = best->shape * best->consistency * (best->unary[0] + best->unary[1] + best->unary[2]) / 3.0;
-  pose.status = best->shape >= options_.min_rotation && best->consistency >= 1.0 && pose.confidence >= options_.min_confidence
-                    ? ForcepsStatus::kOk
-                    : ForcepsStatus::kLost;
+  const bool shape_ok = model_fits || (best->shape >= options_.min_rotation && pose.confidence >= options_.min_confidence);
+  pose.status = shape_ok && best->consistency >= 1.0 ? ForcepsStatus::kOk : ForcepsStatus::kLost;
   return pose;
 }
 

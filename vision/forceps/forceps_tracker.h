@@ -71,6 +71,10 @@ struct ForcepsTrackerOptions {
   // longer one, where no patch shows a tip's end on tissue, so the forest's low vote there (jaw middles are
   // its hard negatives) is no evidence against it. Chance over the four classes: the CRF's unary is then 0.
   double hidden_tip_probability = 0.25;
+  // So is a predicted tip where a jaw ends in tissue (the instrument ends beyond it, not a quarter of the
+  // way back towards the joint): a slim tapered jaw's tip covers a few pixels of its patch, and the forest
+  // votes low there although the image shows the end.
+  bool mirror_tip_ending_in_tissue = true;
   // Whether the tip of a jaw ending over a CRF reading's jaw, where the silhouette shows one
   // (jaw_overlap.h), is proposed too, with hidden_tip_probability.
   bool propose_overlap_tips = true;
@@ -99,8 +103,14 @@ struct ForcepsTrackerOptions {
   double min_roi_px = 200.0;
   // Below this rotation likelihood (0..1) the configuration is not a forceps shape and the frame is
   // detected again on the whole image; a found pose whose confidence stays below min_confidence is lost.
+  // Unless the 3D jaw model on the shaft's measured axis fits the reading within max_opening_fit_rms_px:
+  // the 2D rotation prior stands in for the instrument's shape, which the model then checks itself, and
+  // the prior's open component (fitted on all rolls and tilts at once) is narrow for open jaws whose plane
+  // is tilted, whose image angles to the shaft differ by tens of degrees (a tapered jaw's tip, located a
+  // little short, moves them further).
   double min_rotation = 0.02;
   double min_confidence = 0.01;
+  bool model_fit_accepts = true;
   // Whether a joint hypothesis is also proposed a clevis length ahead of itself along the shaft's measured
   // axis, with its probability (or the forest's joint probability there, if higher), when the instrument
   // has a clevis: where the shaft's silhouette ends looks like the toy's joint (its shaft ends at the jaws),
@@ -148,6 +158,7 @@ class ForcepsTracker {
   struct Reading {
     ForcepsConfiguration configuration;
     PartPoints parts;  // refined
+    double fit_rms_px = 1e9;  // of the parts under the 3D jaw model on the shaft's measured axis (Rerank)
   };
   // The reading the CRF and the 3D jaw model together prefer (colour frames with the shaft's edges found).
   std::optional<Reading> Rerank(const ForcepsConfiguration& crf_best, const PartPoints& crf_parts, const PartCandidates& candidates,

@@ -9,6 +9,7 @@ std::string ForcepsInstrumentGeometry::Check() const {
   if (!(jaw_radius_at_joint_mm > 0 && jaw_radius_at_tip_mm > 0 && jaw_radius_at_joint_mm < 0.4 * jaw_length_mm &&
         jaw_radius_at_tip_mm < 0.4 * jaw_length_mm))
     return "jaw radii must be positive and below 0.4 jaw lengths";
+  if (!(max_opening_rad > 0.1 && max_opening_rad < 3.1)) return "max_opening_rad must be in (0.1, 3.1)";
   return "";
 }
 

@@ -20,6 +20,7 @@ struct ForcepsInstrumentGeometry {
   double clevis_length_mm = 0.0;          // 0: the shaft runs to the joint
   double jaw_radius_at_joint_mm = 1.125;  // toy: 0.45 of the shaft radius all along
   double jaw_radius_at_tip_mm = 1.125;
+  double max_opening_rad = 1.2;           // the hinge's widest opening (graspers and dissectors ~70 degrees)
   // Mean jaw radius over its length, mm.
   double MeanJawRadiusMm() const { return 0.5 * (jaw_radius_at_joint_mm + jaw_radius_at_tip_mm); }
   std::string Check() const;
