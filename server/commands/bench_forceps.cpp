@@ -21,24 +21,31 @@ nlohmann::json Figures(const std::vector<double>& ms) {
 }
 
 int BenchForceps(const std::vector<std::string>& argv) {
-  st::cli::Args args("smart-trocar bench forceps [--frames N] [--train-frames N] [--seed S]",
+  st::cli::Args args("smart-trocar bench forceps [--frames N] [--train-frames N] [--seed S] [--appearance A] [--train-appearance T]",
                      "Times the CRF forceps tracker at 640x480 on one thread (tracking, full-frame detection) against\n"
                      "the HOG computation alone and the forest on every patch, and prints JSON.");
   args.option("frames", "N", "frames per measurement", "120").option("train-frames", "N", "rendered training frames", "120")
-      .option("seed", "S", "sequence seed", "3");
+      .option("seed", "S", "sequence seed", "3")
+      .option("appearance", "A", "the sequence's instrument: toy, maryland or random (as eval forceps)", "toy")
+      .option("train-appearance", "T", "training instruments: random or toy (as eval forceps)", "random");
   args.parse(argv);
+  const std::string train_appearance = args.get("train-appearance");
+  if (train_appearance != "toy" && train_appearance != "random") throw st::cli::UsageError("--train-appearance must be toy or random");
   const int frames = static_cast<int>(args.get_int("frames"));
   if (frames < 10) throw st::cli::UsageError("--frames must be at least 10");
   cv::setNumThreads(1);
   st::vision::ForcepsTrainingOptions training;
   training.frames = static_cast<int>(args.get_int("train-frames"));
+  training.randomise_instrument = train_appearance == "random";
   auto model = std::make_shared<const st::vision::ForcepsModel>(st::vision::TrainForcepsModel(training));
   st::vision::ForcepsTrackerOptions options;
   options.camera = st::vision::ForcepsCamera();
   const auto seed = static_cast<std::uint64_t>(args.get_int("seed"));
   const st::vision::LaparoscopeRenderer renderer(options.camera, st::vision::ForcepsTissue(seed + 7));
   std::vector<cv::Mat> images;
-  for (const auto& f : st::vision::ForcepsSequence(seed, options.camera, frames, -1)) images.push_back(renderer.Render(f.spec).image);
+  const auto sequence = st::vision::ForcepsSequence(seed, options.camera, frames, -1, st::vision::ForcepsAppearance(args.get("appearance"), seed));
+  st::vision::SetForcepsInstrument(options, st::vision::InstrumentGeometryOf(sequence.front().spec.instruments.front()));
+  for (const auto& f : sequence) images.push_back(renderer.Render(f.spec).image);
 
   std::vector<double> tracking, full, hog, ungated;
   int full_frames_in_tracking = 0;

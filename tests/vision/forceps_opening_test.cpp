@@ -13,6 +13,7 @@
 #include "vision/forceps/forceps_opening.h"
 #include "vision/forceps/forceps_scenes.h"
 #include "vision/forceps/jaw_mirror.h"
+#include "tests/vision/forceps_test_scenes.h"
 
 using namespace st::vision;
 
@@ -177,4 +178,35 @@ TEST_CASE("forceps jaw mirror from the joint's image point finds the short tip o
   CHECK(Percentile(from_image_joint, 0.5) <= 3.0);
   CHECK(Percentile(from_image_joint, 0.9) <= 7.0);
   CHECK(Percentile(from_closed_fit, 0.5) >= 8.0);
+}
+
+// An instrument with a clevis: where the shaft's silhouette ends looks like the toy's joint, and a reading
+// with its joint there and both tips closed on the pivot (the clevis read as closed jaws) must fit the jaw
+// model worse than the true parts: with the axis measured the joint's residual is the clevis' image length
+// unless the jaws fold towards the camera, which the hinge's widest opening bounds (on these 30 views it is
+// told apart with or without the bound).
+TEST_CASE("forceps 3D jaw model on the measured axis tells a clevis read as closed jaws from the true parts", "[vision][forceps]") {
+  const PinholeCamera camera = ForcepsCamera();
+  const InstrumentAppearance look = MarylandDissectorAppearance();
+  ForcepsOpeningOptions options;
+  options.shaft.clevis_jaws = look.clevis_length_mm / options.jaw_length_mm;
+  ForcepsOpeningOptions unbounded = options;
+  unbounded.max_opening_rad = 3.0;
+  int views = 0, told = 0, told_unbounded = 0;
+  for (const auto& [frame, t] : testing::RandomForcepsFrames(13, 61, 30, look)) {
+    const PartPoints truth = TruthParts(t);
+    const auto axis = MeasureShaftAxis(frame.image, camera, truth, options.shaft);
+    if (!axis) continue;
+    const Eigen::Vector3d a = (t.shaft_point_in_camera - t.joint_in_camera).normalized();
+    const PartPoints clevis{t.joint_px, t.joint_px, camera.project(t.joint_in_camera + look.clevis_length_mm * a), t.shaft_point_px};
+    const auto fit = FitJawModelOnAxis(camera, *axis, truth, options);
+    REQUIRE(fit);
+    ++views;
+    const auto wrong = FitJawModelOnAxis(camera, *axis, clevis, options), wrong_unbounded = FitJawModelOnAxis(camera, *axis, clevis, unbounded);
+    told += !wrong || wrong->rms_px > fit->rms_px + 1.0 ? 1 : 0;
+    told_unbounded += !wrong_unbounded || wrong_unbounded->rms_px > fit->rms_px + 1.0 ? 1 : 0;
+  }
+  WARN("clevis read as closed jaws: told " << told << "/" << views << " with the hinge's bound, " << told_unbounded << " without");
+  REQUIRE(views >= 20);
+  CHECK(told >= 0.9 * views);
 }

@@ -10,6 +10,7 @@
 
 #include "vision/forceps/forceps_scenes.h"
 #include "vision/forceps/shaft_axis.h"
+#include "tests/vision/forceps_test_scenes.h"
 
 using namespace st::vision;
 
@@ -60,4 +61,27 @@ TEST_CASE("forceps shaft axis refuses bad options and finds nothing in tissue al
   CHECK_THROWS_AS(MeasureShaftAxis(image, camera, parts, bad), std::invalid_argument);
   CHECK_FALSE(MeasureShaftAxis(image, camera, parts));
   CHECK_THROWS_AS(MeasureShaftAxis(cv::Mat(10, 10, CV_32F), camera, parts), std::invalid_argument);
+}
+
+// Behind a clevis (narrower than the shaft, tapering to the pivot) the straight silhouette starts a clevis
+// length behind the joint: the stations move back by it (ShaftAxisOptions::clevis_jaws).
+TEST_CASE("forceps shaft axis of an instrument with a clevis from the stations past it", "[vision][forceps]") {
+  const PinholeCamera camera = ForcepsCamera();
+  const InstrumentAppearance look = MarylandDissectorAppearance();
+  ShaftAxisOptions options;
+  options.clevis_jaws = look.clevis_length_mm / 12.0;
+  std::vector<double> angle_deg;
+  int frames = 0;
+  for (const auto& [frame, t] : testing::RandomForcepsFrames(6, 31, 30, look)) {
+    ++frames;
+    const auto axis = MeasureShaftAxis(frame.image, camera, {t.left_tip_px, t.right_tip_px, t.joint_px, t.shaft_point_px}, options);
+    if (!axis) continue;
+    const Eigen::Vector3d truth = (t.shaft_point_in_camera - t.joint_in_camera).normalized();
+    angle_deg.push_back(std::acos(std::clamp(axis->axis_in_camera.dot(truth), -1.0, 1.0)) * 180.0 / M_PI);
+  }
+  WARN("shaft axis behind a clevis: measured " << angle_deg.size() << "/" << frames << ", direction error median " << Percentile(angle_deg, 0.5)
+                                               << " p90 " << Percentile(angle_deg, 0.9) << " deg");
+  CHECK(angle_deg.size() >= 0.8 * frames);
+  CHECK(Percentile(angle_deg, 0.5) <= 2.0);
+  CHECK(Percentile(angle_deg, 0.9) <= 5.0);
 }

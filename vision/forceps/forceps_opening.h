@@ -44,9 +44,10 @@ struct ForcepsOpeningOptions {
   // both tips project to one point whatever the opening, and closed is then the likelier reading.
   double opening_prior_px_per_rad = 0.3;
   // The instrument's widest opening, rad (instrument_geometry.h), and the residual per rad beyond it, px:
-  // jaws wider than the hinge allows are no reading, yet without the bound a point where the shaft's
-  // silhouette ends (before a clevis) and one at the pivot fit as jaws opened near 90-100 degrees seen
-  // edge-on, both tips in line with the axis at cos(t/2) of the jaw length.
+  // jaws wider than the hinge allows are no reading; without the bound a point where the shaft's silhouette
+  // ends (before a clevis) and one at the pivot could fit as jaws opened 90-100 degrees seen edge-on, both
+  // tips in line with the axis at cos(t/2) of the jaw length. (Measured: no difference on eval forceps
+  // --seed 1 --appearance maryland, 0.719 / 0.721 both tips within 10 px; kept as the hinge's limit.)
   double max_opening_rad = 1.2;
   double beyond_max_px_per_rad = 30.0;
   // Fits from different starts whose rms residuals differ by less than this, px, explain the parts equally
