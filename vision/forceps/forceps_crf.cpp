@@ -24,18 +24,25 @@ std::string ForcepsCrfOptions::Check() const {
 std::optional<ForcepsConfiguration> InferForcepsPose(const PartCandidates& candidates, const EdgeMap& edges, const ForcepsPriors& priors,
                                                      double roi_side_px, const std::optional<PartPoints>& previous,
                                                      const ForcepsCrfOptions& options) {
+  const size_t nt = candidates.tips.size();
+  std::vector<double> conn(candidates.joints.size() * nt);
+  for (size_t c = 0; c < candidates.joints.size(); ++c)
+    for (size_t t = 0; t < nt; ++t) conn[c * nt + t] = edges.Connectivity(candidates.joints[c].px, candidates.tips[t].px);
+  return InferForcepsPose(candidates, conn, priors, roi_side_px, previous, options);
+}
+
+std::optional<ForcepsConfiguration> InferForcepsPose(const PartCandidates& candidates, const std::vector<double>& conn, const ForcepsPriors& priors,
+                                                     double roi_side_px, const std::optional<PartPoints>& previous,
+                                                     const ForcepsCrfOptions& options) {
   if (auto e = options.Check(); !e.empty()) throw std::invalid_argument("forceps CRF: " + e);
   const auto& tips = candidates.tips;
   const auto& joints = candidates.joints;
   const auto& shafts = candidates.shafts;
+  if (conn.size() != joints.size() * tips.size()) throw std::invalid_argument("forceps CRF: the connectivity does not match the hypotheses");
   if (tips.empty() || joints.empty() || shafts.empty()) return std::nullopt;
   const double inv2s2 = 1.0 / (2.0 * options.temporal_sigma_px * options.temporal_sigma_px);
   auto temporal = [&](const Eigen::Vector2d& y, const Eigen::Vector2d& p) { return previous ? -(y - p).squaredNorm() * inv2s2 : 0.0; };
-  // Pairwise connectivity, once per (joint, tip).
   const size_t nt = tips.size();
-  std::vector<double> conn(joints.size() * nt);
-  for (size_t c = 0; c < joints.size(); ++c)
-    for (size_t t = 0; t < nt; ++t) conn[c * nt + t] = edges.Connectivity(joints[c].px, tips[t].px);
   std::optional<ForcepsConfiguration> best;
   int evaluated = 0;
   for (size_t c = 0; c < joints.size(); ++c) {

@@ -21,6 +21,7 @@
 #pragma once
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "vision/forceps/bezier_connectivity.h"
 #include "vision/forceps/forceps_priors.h"
@@ -57,6 +58,12 @@ struct ForcepsConfiguration {
 // the last frame's parts, for the temporal term. Throws std::invalid_argument when options fail Check().
 std::optional<ForcepsConfiguration> InferForcepsPose(const PartCandidates& candidates, const EdgeMap& edges, const ForcepsPriors& priors,
                                                      double roi_side_px, const std::optional<PartPoints>& previous,
+                                                     const ForcepsCrfOptions& options = {});
+// The same with the connectivity of every (joint, tip) pair of `candidates` given, joint-major
+// (connectivity[c * tips + t]): for callers that score many subsets of one frame's hypotheses and would
+// otherwise compute each pair's connectivity once per subset.
+std::optional<ForcepsConfiguration> InferForcepsPose(const PartCandidates& candidates, const std::vector<double>& connectivity,
+                                                     const ForcepsPriors& priors, double roi_side_px, const std::optional<PartPoints>& previous,
                                                      const ForcepsCrfOptions& options = {});
 
 }  // namespace st::vision

@@ -240,15 +240,20 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     double crf = 0;
   };
   std::vector<Scored> readings;
+  // Each (joint, tip) pair's connectivity once, for the many subsets scored below.
+  std::vector<double> conn(joints.size() * tips.size()), pair_conn;
+  for (size_t c = 0; c < joints.size(); ++c)
+    for (size_t t = 0; t < tips.size(); ++t) conn[c * tips.size() + t] = edges.Connectivity(joints[c].px, tips[t].px);
   PartCandidates pair = candidates;
   for (size_t a = 0; a < tips.size(); ++a)
     for (size_t b = a; b < tips.size(); ++b) {
       pair.tips = a == b ? std::vector<PartCandidate>{tips[a]} : std::vector<PartCandidate>{tips[a], tips[b]};
       ForcepsCrfOptions o = options_.crf;
       o.require_open = a != b;
-      for (const auto& joint : joints) {
-        pair.joints = {joint};
-        if (auto c = InferForcepsPose(pair, edges, model_->priors, roi_side, previous, o)) readings.push_back({*c, crf_score(*c)});
+      for (size_t c = 0; c < joints.size(); ++c) {
+        pair.joints = {joints[c]};
+        pair_conn = a == b ? std::vector<double>{conn[c * tips.size() + a]} : std::vector<double>{conn[c * tips.size() + a], conn[c * tips.size() + b]};
+        if (auto r = InferForcepsPose(pair, pair_conn, model_->priors, roi_side, previous, o)) readings.push_back({*r, crf_score(*r)});
       }
     }
   std::sort(readings.begin(), readings.end(), [](const Scored& x, const Scored& y) { return x.crf > y.crf; });
