@@ -38,15 +38,15 @@ bool EndsInTissue(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen:
 // log((1 - w) exp(-z^2 / 2) + w): a Gaussian's log-likelihood with an outlier share w, in (ln w, 0].
 double RobustGaussianLog(double z, double w) { return std::log((1.0 - w) * std::exp(-0.5 * z * z) + w); }
 
-// The forest's best probability of `part` on the grid points within one grid step of px, and where;
+// The forest's best probability of part c on the grid points within one grid step of px, and where;
 // nullopt outside the field.
-std::optional<PartCandidate> PartAt(const HogField& field, const PartForest& forest, const Eigen::Vector2d& px, PartClass part) {
+std::optional<PartCandidate> PartAt(const HogField& field, const PartForest& forest, const Eigen::Vector2d& px, PartClass c) {
   const int i0 = static_cast<int>(std::lround(px.x() / HogField::kGrid)), j0 = static_cast<int>(std::lround(px.y() / HogField::kGrid));
   std::optional<PartCandidate> best;
   for (int j = j0 - 1; j <= j0 + 1; ++j)
     for (int i = i0 - 1; i <= i0 + 1; ++i) {
       if (i < field.i0() || i >= field.i1() || j < field.j0() || j >= field.j1()) continue;
-      const double p = forest.Probabilities(field, i, j)[static_cast<size_t>(part)];
+      const double p = forest.Probabilities(field, i, j)[static_cast<size_t>(c)];
       if (!best || p > best->probability) best = PartCandidate{Eigen::Vector2d(HogField::kGrid * i, HogField::kGrid * j), p};
     }
   return best;
@@ -54,8 +54,22 @@ std::optional<PartCandidate> PartAt(const HogField& field, const PartForest& for
 
 }  // namespace
 
+void SetForcepsInstrument(ForcepsTrackerOptions& options, const ForcepsInstrumentGeometry& g) {
+  if (auto e = g.Check(); !e.empty()) throw std::invalid_argument("forceps instrument: " + e);
+  options.instrument = g;
+  options.opening.jaw_length_mm = g.jaw_length_mm;
+  options.opening.shaft.shaft_radius_mm = g.shaft_radius_mm;
+  options.opening.shaft.clevis_jaws = g.clevis_length_mm / g.jaw_length_mm;
+  options.opening.max_opening_rad = g.max_opening_rad;
+  options.max_mirror_opening_rad = g.max_opening_rad;
+  options.tip_refinement.half_width_per_length = g.MeanJawRadiusMm() / g.jaw_length_mm;
+  options.tip_refinement.tip_radius_per_length = g.jaw_radius_at_tip_mm / g.jaw_length_mm;
+  options.overlap.half_width_per_length = g.MeanJawRadiusMm() / g.jaw_length_mm;
+}
+
 std::string ForcepsTrackerOptions::Check() const {
   if (auto e = camera.Check(); !e.empty()) return "camera: " + e;
+  if (auto e = instrument.Check(); !e.empty()) return "instrument: " + e;
   if (auto e = candidates.Check(); !e.empty()) return "candidates: " + e;
   if (auto e = colour_gate.Check(); !e.empty()) return "colour gate: " + e;
   if (auto e = connectivity.Check(); !e.empty()) return "connectivity: " + e;
@@ -164,8 +178,31 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     }
     return term;
   };
+  // The point a clevis length ahead of a joint hypothesis, on the axis (nullopt without a clevis).
+  const bool clevis = options_.instrument.clevis_length_mm > 0;
+  const auto clevis_ahead = [&](const Eigen::Vector2d& joint_px) -> std::optional<Eigen::Vector3d> {
+    if (!clevis) return std::nullopt;
+    const Eigen::Vector3d ahead = AxisPointNearestRay(*axis, options_.camera.ray(joint_px)) - options_.instrument.clevis_length_mm * axis->axis_in_camera;
+    if (ahead.z() < 1) return std::nullopt;
+    return ahead;
+  };
   std::vector<PartCandidate> tips = candidates.tips;
   if (options_.propose_mirror_tips) {
+    const auto propose = [&](const Eigen::Vector3d& joint, const Eigen::Vector2d& joint_px, const Eigen::Vector2d& from) {
+      for (const auto& p : MirrorTipPx(options_.camera, joint, axis->axis_in_camera, options_.opening.jaw_length_mm, from, options_.max_mirror_opening_rad)) {
+        if ((p - from).norm() < options_.crf.min_part_distance_px) continue;
+        const bool known = std::any_of(tips.begin(), tips.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
+        auto tip = known ? std::nullopt : PartAt(field, *model_->forest, p, PartClass::kTip);
+        if (!tip) continue;
+        // A predicted tip over the other jaw shows no end of its own; one where a jaw ends in tissue does,
+        // though a slim tapered tip's few grey pixels may leave the forest's vote low.
+        if (TipOverOtherJaw(joint_px, p, from, options_.tip_refinement.half_width_per_length) ||
+            (options_.mirror_tip_ending_in_tissue && EndsInTissue(image, joint_px, p, options_.colour_gate.max_red_minus_green) &&
+             !EndsInTissue(image, joint_px, joint_px + 0.75 * (p - joint_px), options_.colour_gate.max_red_minus_green)))
+          tip = PartCandidate{p, std::max(tip->probability, options_.hidden_tip_probability)};
+        if (tip->probability >= options_.candidates.min_probability) tips.push_back(*tip);
+      }
+    };
     // The joint on the axis both from the CRF reading's fit and from the joint's image point: a closed
     // reading of open jaws moves the fit's joint along the axis until the long tip fits closed jaws, and the
     // mirror from there falls back onto the long tip; the joint's image point (the end of the shaft,
@@ -173,17 +210,14 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     const Eigen::Vector3d joints[2] = {crf_fit->joint_in_camera, AxisPointNearestRay(*axis, options_.camera.ray(crf_parts.joint))};
     const Eigen::Vector2d from[2] = {crf_parts.left, crf_parts.right};
     for (int k = 0; k < (crf_best.closed ? 1 : 2); ++k)
-      for (const Eigen::Vector3d& joint : joints)
-        for (const auto& p : MirrorTipPx(options_.camera, joint, axis->axis_in_camera, options_.opening.jaw_length_mm, from[k],
-                                         options_.max_mirror_opening_rad)) {
-          if ((p - from[k]).norm() < options_.crf.min_part_distance_px) continue;
-          const bool known = std::any_of(tips.begin(), tips.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
-          auto tip = known ? std::nullopt : PartAt(field, *model_->forest, p, PartClass::kTip);
-          if (!tip) continue;
-          if (TipOverOtherJaw(crf_parts.joint, p, from[k], options_.tip_refinement.half_width_per_length))
-            tip = PartCandidate{p, std::max(tip->probability, options_.hidden_tip_probability)};
-          if (tip->probability >= options_.candidates.min_probability) tips.push_back(*tip);
-        }
+      for (const Eigen::Vector3d& joint : joints) propose(joint, crf_parts.joint, from[k]);
+    // A CRF joint where the shaft's silhouette ends has its tips at the pivot (the clevis read as closed
+    // jaws), whose mirrors say nothing: the tips are mirrored about the pivot a clevis length ahead, from
+    // every tip hypothesis (the forest misses a slim tapered tip more often than a broad one).
+    if (const auto pivot = clevis_ahead(crf_parts.joint)) {
+      const Eigen::Vector2d pivot_px = options_.camera.project(*pivot);
+      for (const auto& t : candidates.tips) propose(*pivot, pivot_px, t.px);
+    }
   }
   if (options_.propose_overlap_tips) {
     const Eigen::Vector2d from[2] = {crf_parts.left, crf_parts.right};
@@ -194,22 +228,41 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
       if (!known) tips.push_back(PartCandidate{*p, options_.hidden_tip_probability});
     }
   }
+  std::vector<PartCandidate> joints = candidates.joints;
+  if (options_.propose_clevis_joints)
+    for (const auto& c : candidates.joints) {
+      const auto ahead = clevis_ahead(c.px);
+      if (!ahead) continue;
+      const Eigen::Vector2d p = options_.camera.project(*ahead);
+      const bool known = std::any_of(joints.begin(), joints.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
+      if (known) continue;
+      const auto there = PartAt(field, *model_->forest, p, PartClass::kJoint);
+      joints.push_back(PartCandidate{p, std::max(c.probability, there ? there->probability : 0.0)});
+    }
   struct Scored {
     ForcepsConfiguration configuration;
     double crf = 0;
   };
   std::vector<Scored> readings;
+  // Each (joint, tip) pair's connectivity once, for the many subsets scored below.
+  std::vector<double> conn(joints.size() * tips.size()), pair_conn;
+  for (size_t c = 0; c < joints.size(); ++c)
+    for (size_t t = 0; t < tips.size(); ++t) conn[c * tips.size() + t] = edges.Connectivity(joints[c].px, tips[t].px);
   PartCandidates pair = candidates;
   for (size_t a = 0; a < tips.size(); ++a)
     for (size_t b = a; b < tips.size(); ++b) {
       pair.tips = a == b ? std::vector<PartCandidate>{tips[a]} : std::vector<PartCandidate>{tips[a], tips[b]};
       ForcepsCrfOptions o = options_.crf;
       o.require_open = a != b;
-      if (auto c = InferForcepsPose(pair, edges, model_->priors, roi_side, previous, o)) readings.push_back({*c, crf_score(*c)});
+      for (size_t c = 0; c < joints.size(); ++c) {
+        pair.joints = {joints[c]};
+        pair_conn = a == b ? std::vector<double>{conn[c * tips.size() + a]} : std::vector<double>{conn[c * tips.size() + a], conn[c * tips.size() + b]};
+        if (auto r = InferForcepsPose(pair, pair_conn, model_->priors, roi_side, previous, o)) readings.push_back({*r, crf_score(*r)});
+      }
     }
   std::sort(readings.begin(), readings.end(), [](const Scored& x, const Scored& y) { return x.crf > y.crf; });
   const double top = std::max(crf_score(crf_best), readings.empty() ? -1e300 : readings.front().crf);
-  Reading best{crf_best, crf_parts};
+  Reading best{crf_best, crf_parts, crf_fit->rms_px};
   double best_score = crf_score(crf_best) + model_term(*crf_fit, crf_parts);
   int fitted = 0;
   for (const auto& r : readings) {
@@ -223,7 +276,7 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     const auto fit = FitJawModelOnAxis(options_.camera, *axis, parts, options_.opening);
     if (!fit) continue;
     const double score = r.crf + model_term(*fit, parts);
-    if (score > best_score) best = Reading{r.configuration, parts}, best_score = score;
+    if (score > best_score) best = Reading{r.configuration, parts, fit->rms_px}, best_score = score;
   }
   return best;
 }
@@ -249,6 +302,7 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
   }
   pose.patches = candidates.patches_evaluated;
   for (const auto& t : candidates.tips) pose.tip_hypotheses.push_back(t.px);
+  for (const auto& c : candidates.joints) pose.joint_hypotheses.push_back(c.px);
   // Edges for the connectivity: the region plus the reach of a jaw beyond it.
   const int pad = 40;
   const EdgeMap edges(grey, cv::Rect(roi.x - pad, roi.y - pad, roi.width + 2 * pad, roi.height + 2 * pad), options_.connectivity);
@@ -256,10 +310,12 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
   auto best = InferForcepsPose(candidates, edges, model_->priors, roi_side, previous, options_.crf);
   if (!best) return pose;
   pose.parts = Refine(image, best->parts);
+  bool model_fits = false;
   if (image.channels() == 3) {
     if (auto r = Rerank(*best, pose.parts, candidates, field, edges, roi_side, image, previous, previous_opening_rad)) {
       best = r->configuration, pose.parts = r->parts;
       pose.axis_from_edges = true;
+      model_fits = options_.model_fit_accepts && r->fit_rms_px <= options_.max_opening_fit_rms_px;
     } else if (best->closed) {
       if (auto open = OpenAlternative(*best, candidates, edges, roi_side, image, previous)) best = open->configuration, pose.parts = open->parts;
     }
@@ -270,9 +326,8 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
   pose.image_opening_rad = std::abs(theta[1] - theta[0]);
   pose.opening_rad = pose.image_opening_rad;
   pose.confidence = best->shape * best->consistency * (best->unary[0] + best->unary[1] + best->unary[2]) / 3.0;
-  pose.status = best->shape >= options_.min_rotation && best->consistency >= 1.0 && pose.confidence >= options_.min_confidence
-                    ? ForcepsStatus::kOk
-                    : ForcepsStatus::kLost;
+  const bool shape_ok = model_fits || (best->shape >= options_.min_rotation && pose.confidence >= options_.min_confidence);
+  pose.status = shape_ok && best->consistency >= 1.0 ? ForcepsStatus::kOk : ForcepsStatus::kLost;
   return pose;
 }
 

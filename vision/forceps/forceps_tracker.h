@@ -37,6 +37,7 @@
 #include "vision/forceps/forceps_crf.h"
 #include "vision/forceps/forceps_model.h"
 #include "vision/forceps/forceps_opening.h"
+#include "vision/forceps/instrument_geometry.h"
 #include "vision/forceps/jaw_overlap.h"
 #include "vision/forceps/part_candidates.h"
 #include "vision/forceps/tip_refinement.h"
@@ -45,6 +46,9 @@ namespace st::vision {
 
 struct ForcepsTrackerOptions {
   PinholeCamera camera;
+  // The instrument's geometry (catalogue): set it with SetForcepsInstrument, which derives the stages'
+  // geometry (the 3D jaw model's lengths, the jaws' image widths, the shaft's stations) from it too.
+  ForcepsInstrumentGeometry instrument;
   PartCandidatesOptions candidates;
   ColourGateOptions colour_gate;  // used on colour frames
   ConnectivityOptions connectivity;
@@ -69,6 +73,10 @@ struct ForcepsTrackerOptions {
   // longer one, where no patch shows a tip's end on tissue, so the forest's low vote there (jaw middles are
   // its hard negatives) is no evidence against it. Chance over the four classes: the CRF's unary is then 0.
   double hidden_tip_probability = 0.25;
+  // So is a predicted tip where a jaw ends in tissue (the instrument ends beyond it, not a quarter of the
+  // way back towards the joint): a slim tapered jaw's tip covers a few pixels of its patch, and the forest
+  // votes low there although the image shows the end.
+  bool mirror_tip_ending_in_tissue = true;
   // Whether the tip of a jaw ending over a CRF reading's jaw, where the silhouette shows one
   // (jaw_overlap.h), is proposed too, with hidden_tip_probability.
   bool propose_overlap_tips = true;
@@ -97,8 +105,20 @@ struct ForcepsTrackerOptions {
   double min_roi_px = 200.0;
   // Below this rotation likelihood (0..1) the configuration is not a forceps shape and the frame is
   // detected again on the whole image; a found pose whose confidence stays below min_confidence is lost.
+  // Unless the 3D jaw model on the shaft's measured axis fits the reading within max_opening_fit_rms_px:
+  // the 2D rotation prior stands in for the instrument's shape, which the model then checks itself, and
+  // the prior's open component (fitted on all rolls and tilts at once) is narrow for open jaws whose plane
+  // is tilted, whose image angles to the shaft differ by tens of degrees (a tapered jaw's tip, located a
+  // little short, moves them further).
   double min_rotation = 0.02;
   double min_confidence = 0.01;
+  bool model_fit_accepts = true;
+  // Whether a joint hypothesis is also proposed a clevis length ahead of itself along the shaft's measured
+  // axis, with its probability (or the forest's joint probability there, if higher), when the instrument
+  // has a clevis: where the shaft's silhouette ends looks like the toy's joint (its shaft ends at the jaws),
+  // and the forest fires there; the pivot lies instrument.clevis_length_mm further on, where the forest's
+  // joint vote may be weak (the clevis narrows into the jaws without a step). The 3D jaw model judges both.
+  bool propose_clevis_joints = true;
   // With a search hint, shaft hypotheses on its axis this many jaw lengths behind its head (a quarter of
   // min_roi_px stands for the jaw when the hint does not know it), each with the forest's shaft
   // probability there but at least hint_shaft_probability: the hint has seen the shaft, where a real
@@ -108,6 +128,11 @@ struct ForcepsTrackerOptions {
   double hint_shaft_probability = 0.25;
   std::string Check() const;
 };
+
+// options.instrument = geometry, and the stages' geometry from it: the 3D jaw model's jaw length and shaft
+// radius, the jaws' mean and tip half-widths per jaw length for the tip refinement and the jaw overlap,
+// and the shaft's stations moved back by the clevis. Throws std::invalid_argument when geometry fails Check().
+void SetForcepsInstrument(ForcepsTrackerOptions& options, const ForcepsInstrumentGeometry& geometry);
 
 // Where another source expects the instrument when the tracker has lost it: the markerless shaft tracker's
 // head and axis (vision/endoscope), or the trocar's kinematic prior (the instrument's tip and shaft from the
@@ -132,6 +157,7 @@ struct ForcepsPose {
   cv::Rect roi;                       // the region of the final detection
   int patches = 0;                    // forest evaluations this frame
   std::vector<Eigen::Vector2d> tip_hypotheses;  // the region's tip hypotheses (for drawing and diagnosis)
+  std::vector<Eigen::Vector2d> joint_hypotheses;  // and its joint hypotheses
 };
 
 class ForcepsTracker {
@@ -152,6 +178,7 @@ class ForcepsTracker {
   struct Reading {
     ForcepsConfiguration configuration;
     PartPoints parts;  // refined
+    double fit_rms_px = 1e9;  // of the parts under the 3D jaw model on the shaft's measured axis (Rerank)
   };
   // The reading the CRF and the 3D jaw model together prefer (colour frames with the shaft's edges found).
   std::optional<Reading> Rerank(const ForcepsConfiguration& crf_best, const PartPoints& crf_parts, const PartCandidates& candidates,
