@@ -49,9 +49,9 @@ struct InstrumentRandomisation {
   double steel_red_tint[2] = {0.97, 1.3};       // R multiplier of the steel: tissue's red mirrored in it (dissector 1.2)
   // Camera: lens blur sigma, px; noise sigma, levels; exposure gain; and the share of frames put through a
   // JPEG round trip at a quality in jpeg_quality (compressed video, as the real sequence is).
-  double blur_sigma_px[2] = {0.4, 1.6};
+  double blur_sigma_px[2] = {0.4, 3.0};  // to 3: standard-definition video scaled up to the renders' pixel size
   double noise_sigma[2] = {1.5, 6.0};
-  double gain[2] = {0.75, 1.25};
+  double gain[2] = {0.5, 1.25};  // to 0.5: in-vivo tissue is darker than the renders' (real sequence Y ~80, renders ~140)
   double jpeg_share = 0.5;
   double jpeg_quality[2] = {40.0, 90.0};
   std::string Check() const;
