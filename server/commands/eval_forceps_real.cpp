@@ -50,7 +50,7 @@ std::optional<st::vision::ForcepsSearchHint> LapTrackerHint(const st::vision::Tr
 }
 
 int EvalForcepsReal(const std::vector<std::string>& argv) {
-  st::cli::Args args("smart-trocar eval forceps-real --data DIR [--fov-deg D] [--scale S] [--train-appearance toy|random] [--draw OUT]",
+  st::cli::Args args("smart-trocar eval forceps-real --data DIR [--fov-deg D] [--scale S] [--train-appearance random|toy] [--hint none|lap-tracker] [--draw OUT]",
                      "Tracks DIR/frames/*.png in name order with the CRF forceps tracker (detector trained at start-up on "
                      "rendered frames) and scores its joint against the instrument heads of the annotation XML in DIR, "
                      "as eval lap-tracking does (nearest estimate per annotation; a frame without a pose is a miss). "
@@ -59,7 +59,7 @@ int EvalForcepsReal(const std::vector<std::string>& argv) {
   args.option("data", "DIR", "folder with frames/*.png and one annotation .xml", std::nullopt, true)
       .option("fov-deg", "D", "horizontal field of view of the laparoscope, for the 3D jaw model", "70")
       .option("scale", "S", "resize the frames by S before tracking (the detector knows the rendered instrument's pixel size)", "1")
-      .option("train-appearance", "T", "training instruments: toy, or random (domain randomisation, forceps_model.h)", "toy")
+      .option("train-appearance", "T", "training instruments: random (domain randomisation, forceps_model.h), or toy", "random")
       .option("chroma-weight", "W", "share of R - G in the HOG's grey channel, 0..1 (instrument_channel.h)", "0.5")
       .option("max-red-minus-green", "L", "colour gate of the part hypotheses, 8-bit levels (<= 0 off; see part_candidates.h)", "28")
       .option("hint", "H", "where to search for a lost instrument first: none, or lap-tracker (the markerless Frangi tracker's "

@@ -9,22 +9,14 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "forceps_test_model.h"
 #include "vision/forceps/forceps_evaluation.h"
 
 using namespace st::vision;
 
 namespace {
 
-// CTest runs each case in its own process, so only one case trains this model: 50 rendered frames (32
-// trees, strict PCP ~0.99 on the sequences below); `smart-trocar eval forceps` trains the 120-frame model.
-std::shared_ptr<const ForcepsModel> Model() {
-  static const auto model = [] {
-    ForcepsTrainingOptions o;
-    o.frames = 50;
-    return std::make_shared<const ForcepsModel>(TrainForcepsModel(o));
-  }();
-  return model;
-}
+std::shared_ptr<const ForcepsModel> Model() { return st::testing::ForcepsTestModel(); }
 
 // For the cases that need a forest but not a good one (exact votes, refused input): trains in a fraction of a second.
 std::shared_ptr<const ForcepsModel> SmallModel() {
