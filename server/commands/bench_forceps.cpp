@@ -11,6 +11,7 @@
 #include "analytics/stats/summary.h"
 #include "server/cli/args.h"
 #include "server/cli/registry.h"
+#include "server/commands/forceps_training_args.h"
 #include "vision/forceps/forceps_evaluation.h"
 
 namespace {
@@ -26,17 +27,14 @@ int BenchForceps(const std::vector<std::string>& argv) {
                      "the HOG computation alone and the forest on every patch, and prints JSON.");
   args.option("frames", "N", "frames per measurement", "120").option("train-frames", "N", "rendered training frames", "120")
       .option("seed", "S", "sequence seed", "3")
-      .option("appearance", "A", "the sequence's instrument: toy, maryland or random (as eval forceps)", "toy")
-      .option("train-appearance", "T", "training instruments: random or toy (as eval forceps)", "random");
+      .option("appearance", "A", "the sequence's instrument: toy, maryland or random (as eval forceps)", "toy");
+  st::cli::AddForcepsTrainingOptions(args);
   args.parse(argv);
-  const std::string train_appearance = args.get("train-appearance");
-  if (train_appearance != "toy" && train_appearance != "random") throw st::cli::UsageError("--train-appearance must be toy or random");
   const int frames = static_cast<int>(args.get_int("frames"));
   if (frames < 10) throw st::cli::UsageError("--frames must be at least 10");
   cv::setNumThreads(1);
-  st::vision::ForcepsTrainingOptions training;
+  st::vision::ForcepsTrainingOptions training = st::cli::ForcepsTrainingFromArgs(args);
   training.frames = static_cast<int>(args.get_int("train-frames"));
-  training.randomise_instrument = train_appearance == "random";
   auto model = std::make_shared<const st::vision::ForcepsModel>(st::vision::TrainForcepsModel(training));
   st::vision::ForcepsTrackerOptions options;
   options.camera = st::vision::ForcepsCamera();

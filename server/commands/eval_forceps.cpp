@@ -14,6 +14,7 @@
 #include "analytics/stats/summary.h"
 #include "server/cli/args.h"
 #include "server/cli/registry.h"
+#include "server/commands/forceps_training_args.h"
 #include "vision/forceps/forceps_drawing.h"
 #include "vision/forceps/forceps_evaluation.h"
 #include "vision/forceps/forceps_tip_evidence.h"
@@ -48,10 +49,9 @@ int EvalForceps(const std::vector<std::string>& argv) {
       .option("train-frames", "N", "rendered training frames", "120").option("seed", "S", "sequence seed", "1")
       .option("draw", "DIR", "write annotated PNGs here").option("draw-every", "N", "draw every Nth frame", "40")
       .option("appearance", "A", "the sequences' instrument: toy, maryland or random (one drawn per sequence)", "toy")
-      .option("train-appearance", "T", "training instruments: random (domain randomisation, forceps_model.h), or toy", "random")
-      .option("chroma-weight", "W", "share of R - G in the HOG's grey channel, 0..1 (instrument_channel.h)", "0.5")
       .option("max-red-minus-green", "L", "colour gate of the part hypotheses, 8-bit levels (<= 0 off; see part_candidates.h)", "28")
       .flag("per-frame", "print one line per frame to stderr (errors, region, confidence)");
+  st::cli::AddForcepsTrainingOptions(args);
   args.parse(argv);
   const int sequences = static_cast<int>(args.get_int("sequences")), frames = static_cast<int>(args.get_int("frames"));
   if (sequences < 1 || frames < 60) throw st::cli::UsageError("--sequences must be >= 1 and --frames >= 60");
@@ -60,13 +60,8 @@ int EvalForceps(const std::vector<std::string>& argv) {
   const bool per_frame = args.is_set("per-frame");
   if (draw) std::filesystem::create_directories(*draw);
   cv::setNumThreads(1);
-  st::vision::ForcepsTrainingOptions training;
+  st::vision::ForcepsTrainingOptions training = st::cli::ForcepsTrainingFromArgs(args);
   training.frames = static_cast<int>(args.get_int("train-frames"));
-  const std::string train_appearance = args.get("train-appearance");
-  if (train_appearance != "toy" && train_appearance != "random") throw st::cli::UsageError("--train-appearance must be toy or random");
-  training.randomise_instrument = train_appearance == "random";
-  training.channel.chroma_weight = args.get_double("chroma-weight");
-  if (!(training.channel.chroma_weight >= 0 && training.channel.chroma_weight <= 1)) throw st::cli::UsageError("--chroma-weight must be in [0, 1]");
   const double t0 = st::vision::ThreadCpuMs();
   auto model = std::make_shared<const st::vision::ForcepsModel>(st::vision::TrainForcepsModel(training));
   const double train_ms = st::vision::ThreadCpuMs() - t0;

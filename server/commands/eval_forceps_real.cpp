@@ -17,6 +17,7 @@
 
 #include "server/cli/args.h"
 #include "server/cli/registry.h"
+#include "server/commands/forceps_training_args.h"
 #include "server/io/lap_annotations.h"
 #include "vision/endoscope/frangi_tracker.h"
 #include "vision/forceps/forceps_drawing.h"
@@ -59,13 +60,12 @@ int EvalForcepsReal(const std::vector<std::string>& argv) {
   args.option("data", "DIR", "folder with frames/*.png and one annotation .xml", std::nullopt, true)
       .option("fov-deg", "D", "horizontal field of view of the laparoscope, for the 3D jaw model", "70")
       .option("scale", "S", "resize the frames by S before tracking (the detector knows the rendered instrument's pixel size)", "1")
-      .option("train-appearance", "T", "training instruments: random (domain randomisation, forceps_model.h), or toy", "random")
-      .option("chroma-weight", "W", "share of R - G in the HOG's grey channel, 0..1 (instrument_channel.h)", "0.5")
       .option("max-red-minus-green", "L", "colour gate of the part hypotheses, 8-bit levels (<= 0 off; see part_candidates.h)", "28")
       .option("hint", "H", "where to search for a lost instrument first: none, or lap-tracker (the markerless Frangi tracker's "
               "instrument nearest the last joint, else its most confident one; ForcepsSearchHint)", "none")
       .option("draw", "OUT", "write every frame with the pose drawn as PNG")
       .flag("per-frame", "print one line per frame to stderr (status, joint, distance to the nearest annotated head)");
+  st::cli::AddForcepsTrainingOptions(args);
   args.parse(argv);
   const fs::path dir = args.get("data");
   const double fov_deg = args.get_double("fov-deg");
@@ -86,12 +86,7 @@ int EvalForcepsReal(const std::vector<std::string>& argv) {
     return image;
   };
   const cv::Mat first = read(frames.front());
-  const std::string train_appearance = args.get("train-appearance");
-  if (train_appearance != "toy" && train_appearance != "random") throw st::cli::UsageError("--train-appearance must be toy or random");
-  st::vision::ForcepsTrainingOptions training;
-  training.randomise_instrument = train_appearance == "random";
-  training.channel.chroma_weight = args.get_double("chroma-weight");
-  if (!(training.channel.chroma_weight >= 0 && training.channel.chroma_weight <= 1)) throw st::cli::UsageError("--chroma-weight must be in [0, 1]");
+  const st::vision::ForcepsTrainingOptions training = st::cli::ForcepsTrainingFromArgs(args);
   auto model = std::make_shared<const st::vision::ForcepsModel>(st::vision::TrainForcepsModel(training));
   st::vision::ForcepsTrackerOptions options;
   options.camera = st::vision::PinholeCamera::FromFieldOfView(first.cols, first.rows, fov_deg * M_PI / 180.0);
