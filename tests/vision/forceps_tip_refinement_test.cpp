@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <random>
 
+#include <opencv2/imgproc.hpp>
+
 #include "vision/forceps/forceps_scenes.h"
 #include "vision/forceps/tip_refinement.h"
 
@@ -62,4 +64,29 @@ TEST_CASE("forceps tip refinement keeps true tips, and brings a tip back to its 
   REQUIRE(over >= 5);
   REQUIRE(pulled >= 20);
   CHECK(pulled_back >= 0.8 * pulled);
+}
+
+// A dissector's tapered jaw of pink steel (R - G 30, above the fixed limit of 28) on red tissue (R - G 90),
+// blurred as video blurs it: the walk against the level between the two reaches the tip; the fixed limit
+// reads the whole jaw as tissue and leaves the hypothesis part-way along it.
+TEST_CASE("forceps tip refinement walks a tapered pink jaw to its tip against its own tissue level", "[vision][forceps]") {
+  const Eigen::Vector2d joint(50, 100), tip(200, 100);
+  const double r_joint = 6.0, r_tip = 1.5;  // px: a Maryland jaw tapers to a third at its tip
+  cv::Mat image(200, 300, CV_8UC3, cv::Scalar(60, 70, 160));
+  const Eigen::Vector2d axis = (tip - joint).normalized();
+  const double len = (tip - joint).norm();
+  for (int y = 0; y < image.rows; ++y)
+    for (int x = 0; x < image.cols; ++x) {
+      const Eigen::Vector2d p(x, y);
+      const double t = std::clamp((p - joint).dot(axis) / len, 0.0, 1.0);
+      if ((p - (joint + t * len * axis)).norm() <= r_joint + t * (r_tip - r_joint)) image.at<cv::Vec3b>(y, x) = cv::Vec3b(90, 85, 115);
+    }
+  cv::GaussianBlur(image, image, cv::Size(0, 0), 1.0);
+  const PartPoints start{joint + 0.75 * (tip - joint), Eigen::Vector2d(120, 160), joint, Eigen::Vector2d(0, 100)};
+  TipRefinementOptions options;
+  options.tip_radius_per_length = r_tip / len;
+  const PartPoints refined = RefineTips(image, start, options);
+  CHECK((refined.left - tip).norm() <= 3.0);
+  options.adaptive_level = false;
+  CHECK((RefineTips(image, start, options).left - tip).norm() > 20.0);
 }

@@ -136,6 +136,19 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::OpenAlternative(const For
   return best;
 }
 
+// The CRF's joint may lie where the shaft's silhouette ends, the clevis read as the jaws (the toy's joint
+// looks like that), rather than at the pivot a clevis ahead: the stations, moved back by the clevis, then
+// start a clevis too far behind, and beyond the image for a shaft that leaves it soon (Maryland sequences
+// of eval forceps --seed 1: 85 of 570 scored frames without an axis). So the axis is measured again from
+// that joint read as the shaft's end.
+std::optional<ShaftAxis> ForcepsTracker::MeasureAxis(const cv::Mat& image, const PartPoints& parts) const {
+  auto axis = MeasureShaftAxis(image, options_.camera, parts, options_.opening.shaft);
+  if (axis || options_.opening.shaft.clevis_jaws <= 0) return axis;
+  ShaftAxisOptions from_shaft_end = options_.opening.shaft;
+  from_shaft_end.clevis_jaws = 0;
+  return MeasureShaftAxis(image, options_.camera, parts, from_shaft_end);
+}
+
 // With the shaft's edges the axis is fixed and the model's likelihood of the parts separates readings the
 // CRF cannot: each pair of tip hypotheses (one for closed jaws) gets its best joint and shaft point from
 // the CRF; those within crf_margin of the best CRF score are refined, fitted, and scored with the model's
@@ -147,7 +160,7 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
                                                               const PartCandidates& candidates, const HogField& field, const EdgeMap& edges,
                                                               double roi_side, const cv::Mat& image, const std::optional<PartPoints>& previous,
                                                               const std::optional<double>& previous_opening_rad) const {
-  const auto axis = MeasureShaftAxis(image, options_.camera, crf_parts, options_.opening.shaft);
+  const auto axis = MeasureAxis(image, crf_parts);
   if (!axis) return std::nullopt;
   const auto crf_fit = FitJawModelOnAxis(options_.camera, *axis, crf_parts, options_.opening);
   if (!crf_fit) return std::nullopt;

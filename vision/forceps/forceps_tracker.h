@@ -181,6 +181,7 @@ class ForcepsTracker {
     double fit_rms_px = 1e9;  // of the parts under the 3D jaw model on the shaft's measured axis (Rerank)
   };
   // The reading the CRF and the 3D jaw model together prefer (colour frames with the shaft's edges found).
+  std::optional<ShaftAxis> MeasureAxis(const cv::Mat& image, const PartPoints& parts) const;
   std::optional<Reading> Rerank(const ForcepsConfiguration& crf_best, const PartPoints& crf_parts, const PartCandidates& candidates,
                                 const HogField& field, const EdgeMap& edges, double roi_side, const cv::Mat& image,
                                 const std::optional<PartPoints>& previous, const std::optional<double>& previous_opening_rad) const;

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
+#include <vector>
 
 namespace st::vision {
 namespace {
@@ -19,16 +21,64 @@ double RedMinusGreen(const cv::Mat& bgr, const Eigen::Vector2d& p, const Eigen::
   return sum / 3.0;
 }
 
+// R - G at p, bilinear; nullopt outside the image.
+std::optional<double> RedMinusGreenAt(const cv::Mat& bgr, const Eigen::Vector2d& p) {
+  const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
+  if (x < 0 || y < 0 || x + 1 >= bgr.cols || y + 1 >= bgr.rows) return std::nullopt;
+  const double fx = p.x() - x, fy = p.y() - y;
+  const auto g = [&](int u, int v) {
+    const cv::Vec3b c = bgr.at<cv::Vec3b>(v, u);
+    return static_cast<double>(c[2]) - static_cast<double>(c[1]);
+  };
+  return (1 - fy) * ((1 - fx) * g(x, y) + fx * g(x + 1, y)) + fy * ((1 - fx) * g(x, y + 1) + fx * g(x + 1, y + 1));
+}
+
+// Median R - G on the line joint + s u + offset n, s over [from, to] px in 1 px steps; nullopt when fewer
+// than half the samples lie in the image.
+std::optional<double> MedianRedMinusGreen(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen::Vector2d& u, const Eigen::Vector2d& n,
+                                          double offset, double from, double to) {
+  std::vector<double> v;
+  int total = 0;
+  for (double s = from; s <= to; s += 1.0, ++total)
+    if (const auto r = RedMinusGreenAt(bgr, joint + s * u + offset * n)) v.push_back(*r);
+  if (v.empty() || 2 * v.size() < static_cast<size_t>(total)) return std::nullopt;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// The level between jaw and tissue for this jaw, or nullopt when they are too alike to tell (then the
+// fixed limit): the jaw's level on its centre line over its inner part, the tissue's beside it on the
+// redder side (the other side may be the other jaw).
+std::optional<double> JawTissueLevel(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen::Vector2d& u, const Eigen::Vector2d& n, double len,
+                                     const TipRefinementOptions& o) {
+  const auto jaw = MedianRedMinusGreen(bgr, joint, u, n, 0.0, o.jaw_level_from * len, o.jaw_level_to * len);
+  const double beside = 2.0 * std::max(1.5, o.half_width_per_length * len) + o.tissue_gap_px;
+  const auto a = MedianRedMinusGreen(bgr, joint, u, n, beside, o.jaw_level_from * len, len);
+  const auto b = MedianRedMinusGreen(bgr, joint, u, n, -beside, o.jaw_level_from * len, len);
+  if (!jaw || (!a && !b)) return std::nullopt;
+  const double tissue = std::max(a.value_or(-1e9), b.value_or(-1e9));
+  if (tissue - *jaw < o.min_contrast) return std::nullopt;
+  return *jaw + 0.5 * (tissue - *jaw);
+}
+
 Eigen::Vector2d Refine(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen::Vector2d& tip, const TipRefinementOptions& o) {
   const Eigen::Vector2d ct = tip - joint;
   const double len = ct.norm();
   if (len < 6) return tip;
   const Eigen::Vector2d u = ct / len, n(-u.y(), u.x());
+  const std::optional<double> level = o.adaptive_level ? JawTissueLevel(bgr, joint, u, n, len, o) : std::nullopt;
+  // With a level between this jaw and its tissue, the centre line's own pixel is compared with it: a
+  // tapered jaw's last pixels are narrower than the fixed limit's 3 px mean, which reads tissue there.
+  const auto is_tissue = [&](const Eigen::Vector2d& p) {
+    if (!level) return RedMinusGreen(bgr, p, n) > o.max_red_minus_green;
+    const auto r = RedMinusGreenAt(bgr, p);
+    return !r || *r > *level;
+  };
   // Walk outwards from half-way along the jaw; the end is the last grey pixel before two tissue pixels.
   double end = -1;
   int tissue = 0;
   for (double s = 0.5 * len; s <= (1.0 + o.max_shift) * len; s += 1.0) {
-    if (RedMinusGreen(bgr, joint + s * u, n) > o.max_red_minus_green) {
+    if (is_tissue(joint + s * u)) {
       if (++tissue == 2) break;
     } else {
       tissue = 0;
@@ -48,6 +98,8 @@ std::string TipRefinementOptions::Check() const {
   if (!(half_width_per_length >= 0 && half_width_per_length < 0.5 && tip_radius_per_length >= 0 && tip_radius_per_length < 0.5))
     return "half_width_per_length and tip_radius_per_length must be in [0, 0.5)";
   if (!(max_shift > 0 && max_shift < 2)) return "max_shift must be in (0, 2)";
+  if (!(jaw_level_from > 0 && jaw_level_to > jaw_level_from && jaw_level_to <= 1)) return "need 0 < jaw_level_from < jaw_level_to <= 1";
+  if (!(tissue_gap_px >= 0 && min_contrast > 0)) return "tissue_gap_px must not be negative and min_contrast must be positive";
   return "";
 }
 

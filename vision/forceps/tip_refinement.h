@@ -1,7 +1,7 @@
 // Refines the CRF's jaw tips to the jaws' ends. The part forest localises a tip to about a patch cell and
 // sometimes fires part-way along a long jaw; the jaw itself is a grey (steel) run on red tissue, so the
 // end is found by walking from the joint through the tip hypothesis, along the line joint -> tip, to where
-// R - G (mean over 3 px across the line) rises above the colour gate's limit, and backing off by the jaw's
+// R - G rises above the level between jaw and tissue (options.adaptive_level), and backing off by the jaw's
 // radius at the tip (the renderer's and the truth's tip is the centre of the jaw's rounded end). The move is
 // accepted only when it stays within max_shift of the hypothesis, in jaw lengths.
 // A tip that lies over the other jaw in the image is left where it is: with the jaws' plane near edge-on
@@ -31,6 +31,23 @@ struct TipRefinementOptions {
   double tip_radius_per_length = 0.094;
   // Largest accepted move, jaw lengths.
   double max_shift = 0.6;
+  // Whether the walk compares the centre line's pixel with a level half-way between this jaw's R - G and
+  // the tissue's beside it, rather than a 3 px mean with max_red_minus_green: steel mirroring red tissue
+  // reads R - G 20-40 (a dissector's jaws on the real sequence, its renders), near the fixed limit, and a
+  // tapered tip's last pixels are narrower than 3 px, so the fixed walk stopped 10-15 px short of a
+  // Maryland dissector's tips (the commonest miss of `eval forceps --appearance maryland`). Measured with
+  // eval forceps --seed 1, both tips within 10 px: Maryland 0.779 -> 0.851, random instruments 0.833 ->
+  // 0.882, the toy 0.951 -> 0.958; opening error median 2.2 -> 1.4 deg on the Maryland sequences.
+  bool adaptive_level = true;
+  // The jaw's level is the median over this stretch of the jaw, in jaw lengths from the joint: its inner
+  // part, on the jaw even when the hypothesis lies short of the tip or a little beyond it.
+  double jaw_level_from = 0.25, jaw_level_to = 0.6;
+  // The tissue's level is sampled this far beyond two jaw half-widths to either side of the centre line, px
+  // (clear of the jaw's blurred edge).
+  double tissue_gap_px = 4.0;
+  // Below this contrast between tissue and jaw, 8-bit levels, the fixed limit is used (the median levels
+  // carry noise of a few levels).
+  double min_contrast = 12.0;
   std::string Check() const;
 };
 
