@@ -99,7 +99,8 @@ int EvalForceps(const std::vector<std::string>& argv) {
                   << Nearest(pose.tip_hypotheses, seq[static_cast<size_t>(f)].truth.right_tip_px) << " hypC "
                   << Nearest(pose.joint_hypotheses, seq[static_cast<size_t>(f)].truth.joint_px) << " pL " << tip_evidence.tip_probability[0]
                   << " pR " << tip_evidence.tip_probability[1] << " truthLRC " << seq[static_cast<size_t>(f)].truth.left_tip_px.transpose() << " "
-                  << seq[static_cast<size_t>(f)].truth.right_tip_px.transpose() << " " << seq[static_cast<size_t>(f)].truth.joint_px.transpose() << (score.scored && !seq[static_cast<size_t>(f)].away ? " scored" : "") << "\n";
+                  << seq[static_cast<size_t>(f)].truth.right_tip_px.transpose() << " " << seq[static_cast<size_t>(f)].truth.joint_px.transpose() << " poseLRC "
+                  << pose.parts.left.transpose() << " " << pose.parts.right.transpose() << " " << pose.parts.joint.transpose() << (score.scored && !seq[static_cast<size_t>(f)].away ? " scored" : "") << "\n";
       if (!draw || f % draw_every != 0) return;
       cv::Mat out = frame.image.clone();
       st::vision::DrawForcepsPose(out, pose, &seq[static_cast<size_t>(f)].truth);

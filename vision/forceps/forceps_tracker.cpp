@@ -76,6 +76,9 @@ std::string ForcepsTrackerOptions::Check() const {
   if (auto e = crf.Check(); !e.empty()) return "crf: " + e;
   if (auto e = opening.Check(); !e.empty()) return "opening: " + e;
   if (auto e = tip_refinement.Check(); !e.empty()) return "tip refinement: " + e;
+  if (auto e = shaft_end.Check(); !e.empty()) return "shaft end: " + e;
+  if (!(shaft_end_sigma_mm > 0 && shaft_end_outlier > 0 && shaft_end_outlier < 1)) return "need shaft_end_sigma_mm > 0 and shaft_end_outlier in (0, 1)";
+  if (!(shaft_end_first_station_jaws > 0)) return "shaft_end_first_station_jaws must be positive";
   if (auto e = overlap.Check(); !e.empty()) return "overlap: " + e;
   if (!(silhouette_outlier > 0 && silhouette_outlier <= 1)) return "silhouette_outlier must be in (0, 1]";
   if (!(max_opening_fit_rms_px > 0)) return "max_opening_fit_rms_px must be positive";
@@ -140,12 +143,13 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::OpenAlternative(const For
 // looks like that), rather than at the pivot a clevis ahead: the stations, moved back by the clevis, then
 // start a clevis too far behind, and beyond the image for a shaft that leaves it soon (Maryland sequences
 // of eval forceps --seed 1: 85 of 570 scored frames without an axis). So the axis is measured again from
-// that joint read as the shaft's end.
+// that joint read as the shaft's end, its stations from shaft_end_first_station_jaws (45 -> 34 frames).
 std::optional<ShaftAxis> ForcepsTracker::MeasureAxis(const cv::Mat& image, const PartPoints& parts) const {
   auto axis = MeasureShaftAxis(image, options_.camera, parts, options_.opening.shaft);
   if (axis || options_.opening.shaft.clevis_jaws <= 0) return axis;
   ShaftAxisOptions from_shaft_end = options_.opening.shaft;
   from_shaft_end.clevis_jaws = 0;
+  from_shaft_end.first_station_jaws = options_.shaft_end_first_station_jaws;
   return MeasureShaftAxis(image, options_.camera, parts, from_shaft_end);
 }
 
@@ -175,8 +179,19 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     overlap_ends.push_back({PartPoints{tip, tip, joint, joint}, end});
     return end;
   };
+  // The pivot a clevis length ahead of where the shaft's silhouette ends, once per frame.
+  const bool clevis = options_.instrument.clevis_length_mm > 0;
+  std::optional<Eigen::Vector3d> pivot_from_end;
+  if (clevis && options_.use_shaft_end)
+    if (const auto end_px = FindShaftEndPx(image, axis->edges, crf_parts, static_cast<int>(options_.opening.shaft.max_half_width_px),
+                                           options_.opening.shaft.min_step, options_.shaft_end)) {
+      const Eigen::Vector3d p = AxisPointNearestRay(*axis, options_.camera.ray(*end_px)) - options_.instrument.clevis_length_mm * axis->axis_in_camera;
+      if (p.z() > 1) pivot_from_end = p;
+    }
   const auto model_term = [&](const JawModelFit& f, const PartPoints& p) {
     double term = -3.0 * (f.rms_px * f.rms_px) / (options_.model_sigma_px * options_.model_sigma_px);
+    if (pivot_from_end)
+      term += RobustGaussianLog((f.joint_in_camera - *pivot_from_end).dot(axis->axis_in_camera) / options_.shaft_end_sigma_mm, options_.shaft_end_outlier);
     if (previous_opening_rad) {
       const double z = (f.opening_rad - *previous_opening_rad) / options_.opening_temporal_sigma_rad;
       term += RobustGaussianLog(z, options_.opening_temporal_outlier);
@@ -192,7 +207,6 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     return term;
   };
   // The point a clevis length ahead of a joint hypothesis, on the axis (nullopt without a clevis).
-  const bool clevis = options_.instrument.clevis_length_mm > 0;
   const auto clevis_ahead = [&](const Eigen::Vector2d& joint_px) -> std::optional<Eigen::Vector3d> {
     if (!clevis) return std::nullopt;
     const Eigen::Vector3d ahead = AxisPointNearestRay(*axis, options_.camera.ray(joint_px)) - options_.instrument.clevis_length_mm * axis->axis_in_camera;
@@ -242,6 +256,13 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     }
   }
   std::vector<PartCandidate> joints = candidates.joints;
+  if (pivot_from_end) {
+    const Eigen::Vector2d p = options_.camera.project(*pivot_from_end);
+    const bool known = std::any_of(joints.begin(), joints.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
+    const auto there = known ? std::nullopt : PartAt(field, *model_->forest, p, PartClass::kJoint);
+    // At least chance (a unary of 0): the geometry, not the forest, placed it.
+    if (there) joints.push_back(PartCandidate{p, std::max(there->probability, 1.0 / kPartClasses)});
+  }
   if (options_.propose_clevis_joints)
     for (const auto& c : candidates.joints) {
       const auto ahead = clevis_ahead(c.px);

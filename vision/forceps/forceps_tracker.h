@@ -18,7 +18,9 @@
 // the predicted tip lies over the other jaw (the shorter jaw of edge-on jaws), which no patch can show;
 // so does the end of a jaw the silhouette shows over a reading's longer jaw (jaw_overlap.h), which also
 // judges the readings that put their shorter tip over that jaw (or are closed), and the 3D opening's
-// continuity from the last frame separates the two readings the geometry of edge-on jaws leaves.
+// continuity from the last frame separates the two readings the geometry of edge-on jaws leaves. For an
+// instrument with a clevis, where the shaft's silhouette ends (shaft_end.h) places the pivot a clevis
+// length ahead, which both proposes a joint and scores each reading's joint along the axis.
 // Without the edges a closed reading is challenged as before: by the open pairs of its tip with each tip
 // hypothesis that ends in tissue, one the model fits with a clear opening scored without the 2D length
 // prior.
@@ -40,6 +42,7 @@
 #include "vision/forceps/instrument_geometry.h"
 #include "vision/forceps/jaw_overlap.h"
 #include "vision/forceps/part_candidates.h"
+#include "vision/forceps/shaft_end.h"
 #include "vision/forceps/tip_refinement.h"
 
 namespace st::vision {
@@ -119,6 +122,21 @@ struct ForcepsTrackerOptions {
   // and the forest fires there; the pivot lies instrument.clevis_length_mm further on, where the forest's
   // joint vote may be weak (the clevis narrows into the jaws without a step). The 3D jaw model judges both.
   bool propose_clevis_joints = true;
+  // Whether, for an instrument with a clevis, the readings' joints are judged by where the shaft's
+  // silhouette ends (shaft_end.h): the pivot lies instrument.clevis_length_mm ahead of the end along the
+  // measured axis, so the model's joint gains a robust Gaussian of its distance from there (sigma in mm along
+  // the axis: the end is found to a pixel or two, ~0.3 mm at 60 mm, and a clevis' rounded end blurs it), and
+  // a joint hypothesis is proposed at that pivot. A reading that takes the clevis for closed jaws (its joint
+  // at the shaft's end, its tips at the pivot) fits the jaw model about as well as the true one when the
+  // jaws are foreshortened; it does not fit the end.
+  bool use_shaft_end = true;
+  double shaft_end_sigma_mm = 1.5;
+  double shaft_end_outlier = 0.05;
+  ShaftEndOptions shaft_end;
+  // When the axis is not measured from a CRF joint (a clevis further back, MeasureAxis) and is measured
+  // again from that joint read as the shaft's end, the stations start this many jaw lengths behind it: a
+  // shaft ending over a clevis has a flat end, no rounded one to keep clear of.
+  double shaft_end_first_station_jaws = 0.25;
   // With a search hint, shaft hypotheses on its axis this many jaw lengths behind its head (a quarter of
   // min_roi_px stands for the jaw when the hint does not know it), each with the forest's shaft
   // probability there but at least hint_shaft_probability: the hint has seen the shaft, where a real

@@ -26,17 +26,12 @@ double Sample(const cv::Mat& image, const Eigen::Vector2d& p) {
 // Total least-squares image line through points; drops the worst point while it lies beyond max_px.
 void KeepLineInliers(std::vector<Eigen::Vector2d>& points, double max_px, int min_points) {
   while (static_cast<int>(points.size()) >= min_points) {
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (const auto& p : points) mean += p;
-    mean /= static_cast<double>(points.size());
-    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    for (const auto& p : points) cov += (p - mean) * (p - mean).transpose();
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
-    const Eigen::Vector2d normal = eig.eigenvectors().col(0);
+    const EdgeLine line = FitEdgeLine(points);
+    const Eigen::Vector2d normal(-line.direction.y(), line.direction.x());
     size_t worst = 0;
     double worst_d = -1;
     for (size_t k = 0; k < points.size(); ++k) {
-      const double d = std::abs((points[k] - mean).dot(normal));
+      const double d = std::abs((points[k] - line.point).dot(normal));
       if (d > worst_d) worst_d = d, worst = k;
     }
     if (worst_d <= max_px) return;
@@ -45,6 +40,16 @@ void KeepLineInliers(std::vector<Eigen::Vector2d>& points, double max_px, int mi
 }
 
 }  // namespace
+
+EdgeLine FitEdgeLine(const std::vector<Eigen::Vector2d>& points) {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= static_cast<double>(std::max<size_t>(1, points.size()));
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const auto& p : points) cov += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  return {mean, eig.eigenvectors().col(1)};
+}
 
 std::string ShaftAxisOptions::Check() const {
   if (!(shaft_radius_mm > 0.2)) return "shaft_radius_mm must exceed 0.2";

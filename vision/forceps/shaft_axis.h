@@ -51,6 +51,12 @@ struct ShaftAxisOptions {
   std::string Check() const;
 };
 
+// A shaft edge's image line, by total least squares: the points' mean and their principal direction (unit).
+struct EdgeLine {
+  Eigen::Vector2d point = Eigen::Vector2d::Zero(), direction = Eigen::Vector2d::UnitX();
+};
+EdgeLine FitEdgeLine(const std::vector<Eigen::Vector2d>& points);
+
 struct ShaftEdges {
   std::vector<Eigen::Vector2d> side_px[2];  // inlier edge points, px: [0] left of joint -> shaft, [1] right
   double width_px = 0.0;                    // at the first inlier station
