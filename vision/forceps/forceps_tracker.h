@@ -90,9 +90,13 @@ struct ForcepsTrackerOptions {
   // end; the penalty stays below -ln w, 3 nats). 1 turns the term off.
   double silhouette_outlier = 0.05;
   // Readings (pairs of tip hypotheses) whose CRF score is within crf_margin (nats) of the best are judged
-  // by the model too, at most max_reranked of them (each costs a fit).
+  // by the model too, at most max_reranked of them (each costs a fit). A frame has ~1500 readings (every
+  // joint hypothesis with every tip pair, the proposals included) and the true one may rank well below the
+  // sixteenth by the CRF alone: eval forceps --appearance maryland, both tips within 10 px / strict PCP,
+  // seed 1: 0.851 / 0.915 at 16, 0.868 / 0.932 at 48, 0.875 / 0.932 at 128 (0.872 with 12 nats at 64);
+  // seed 2: 0.809 / 0.869 at 16, 0.826 / 0.878 at 48 and 128; the toy's seed 1 0.958 -> 0.960 at 64.
   double crf_margin = 8.0;
-  int max_reranked = 16;
+  int max_reranked = 64;
   // The 3D opening's continuity between frames in the model's judgement, a robust Gaussian on the change
   // from the last frame's opening: log((1 - w) exp(-d^2 / (2 sigma^2)) + w). Jaws seen near edge-on leave
   // two readings the geometry cannot tell apart (the long tip's viewing ray meets the sphere of the jaw's
