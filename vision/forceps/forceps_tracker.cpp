@@ -36,6 +36,11 @@ bool EndsInTissue(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen:
 }
 
 // log((1 - w) exp(-z^2 / 2) + w): a Gaussian's log-likelihood with an outlier share w, in (ln w, 0].
+// Whether a hypothesis lies within radius_px of p: a proposal there would duplicate it.
+bool AnyWithin(const std::vector<PartCandidate>& hypotheses, const Eigen::Vector2d& p, double radius_px) {
+  return std::any_of(hypotheses.begin(), hypotheses.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < radius_px; });
+}
+
 double RobustGaussianLog(double z, double w) { return std::log((1.0 - w) * std::exp(-0.5 * z * z) + w); }
 
 // The forest's best probability of part c on the grid points within one grid step of px, and where;
@@ -218,7 +223,7 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     const auto propose = [&](const Eigen::Vector3d& joint, const Eigen::Vector2d& joint_px, const Eigen::Vector2d& from) {
       for (const auto& p : MirrorTipPx(options_.camera, joint, axis->axis_in_camera, options_.opening.jaw_length_mm, from, options_.max_mirror_opening_rad)) {
         if ((p - from).norm() < options_.crf.min_part_distance_px) continue;
-        const bool known = std::any_of(tips.begin(), tips.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
+        const bool known = AnyWithin(tips, p, options_.candidates.nms_radius_px);
         auto tip = known ? std::nullopt : PartAt(field, *model_->forest, p, PartClass::kTip);
         if (!tip) continue;
         // A predicted tip over the other jaw shows no end of its own; one where a jaw ends in tissue does,
@@ -251,14 +256,14 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     for (int k = 0; k < (crf_best.closed ? 1 : 2); ++k) {
       const auto p = overlap_end(crf_parts.joint, from[k]);
       if (!p) continue;
-      const bool known = std::any_of(tips.begin(), tips.end(), [&](const PartCandidate& u) { return (u.px - *p).norm() < options_.candidates.nms_radius_px; });
+      const bool known = AnyWithin(tips, *p, options_.candidates.nms_radius_px);
       if (!known) tips.push_back(PartCandidate{*p, options_.hidden_tip_probability});
     }
   }
   std::vector<PartCandidate> joints = candidates.joints;
   if (pivot_from_end) {
     const Eigen::Vector2d p = options_.camera.project(*pivot_from_end);
-    const bool known = std::any_of(joints.begin(), joints.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
+    const bool known = AnyWithin(joints, p, options_.candidates.nms_radius_px);
     const auto there = known ? std::nullopt : PartAt(field, *model_->forest, p, PartClass::kJoint);
     // At least chance (a unary of 0): the geometry, not the forest, placed it.
     if (there) joints.push_back(PartCandidate{p, std::max(there->probability, 1.0 / kPartClasses)});
@@ -268,7 +273,7 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
       const auto ahead = clevis_ahead(c.px);
       if (!ahead) continue;
       const Eigen::Vector2d p = options_.camera.project(*ahead);
-      const bool known = std::any_of(joints.begin(), joints.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
+      const bool known = AnyWithin(joints, p, options_.candidates.nms_radius_px);
       if (known) continue;
       const auto there = PartAt(field, *model_->forest, p, PartClass::kJoint);
       joints.push_back(PartCandidate{p, std::max(c.probability, there ? there->probability : 0.0)});
@@ -327,8 +332,7 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
     const double jaw = hint->jaw_px > 0 ? hint->jaw_px : 0.25 * options_.min_roi_px;
     for (double k : options_.hint_shaft_jaw_lengths) {
       const Eigen::Vector2d p = hint->head_px + k * jaw * hint->towards_handle;
-      const bool known = std::any_of(candidates.shafts.begin(), candidates.shafts.end(),
-                                     [&](const PartCandidate& u) { return (u.px - p).norm() < options_.candidates.nms_radius_px; });
+      const bool known = AnyWithin(candidates.shafts, p, options_.candidates.nms_radius_px);
       if (known) continue;
       const auto shaft = PartAt(field, *model_->forest, p, PartClass::kShaft);
       if (shaft) candidates.shafts.push_back(PartCandidate{p, std::max(shaft->probability, options_.hint_shaft_probability)});
