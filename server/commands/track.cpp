@@ -15,6 +15,7 @@
 
 #include "server/cli/args.h"
 #include "server/cli/registry.h"
+#include "server/commands/forceps_training_args.h"
 #include "server/io/forceps_csv.h"
 #include "server/io/frame_source.h"
 #include "server/track/forceps_tracking.h"
@@ -171,9 +172,13 @@ int TrackForceps(const st::cli::Args& args) {
   if (const auto v = args.get_optional("video")) job.video = *v;
   if (const auto f = args.get_optional("frames")) job.frames = *f;
   job.fps = args.get_double("fps");
-  job.training_frames = static_cast<int>(args.get_int("training-frames"));
-  job.jaw_length_mm = args.get_double("jaw-length-mm");
-  job.shaft_diameter_mm = args.get_double("shaft-diameter-mm");
+  job.training = st::cli::ForcepsTrainingFromArgs(args);
+  job.training.frames = static_cast<int>(args.get_int("training-frames"));
+  job.instrument.jaw_length_mm = args.get_double("jaw-length-mm");
+  job.instrument.shaft_radius_mm = 0.5 * args.get_double("shaft-diameter-mm");
+  job.instrument.clevis_length_mm = args.get_double("clevis-mm");
+  job.instrument.jaw_radius_at_joint_mm = args.get_double("jaw-joint-radius-mm");
+  job.instrument.jaw_radius_at_tip_mm = args.get_double("jaw-tip-radius-mm");
   job.log = &std::cerr;
   const st::server::ForcepsTrackingSummary s = st::server::RunForcepsTracking(job);
   std::cerr << "smart-trocar track: " << s.frames << " frames, " << s.found << " with the forceps -> " << job.out.string() << "\n";
@@ -205,13 +210,17 @@ int Track(const std::vector<std::string>& argv) {
           "features (KLT) in the region X,Y,W,H (px), the camera turning about the rig's pivot; the pose CSV then holds "
           "the camera in the first frame's camera frame (mm), not in the room.\n"
           "--forceps: the articulated forceps (CRF over part-forest hypotheses; its detector is trained at start-up on "
-          "rendered frames, ~25 s) and its 3D jaw opening, one row per frame:\n  " +
+          "rendered frames, ~25 s, of randomised instruments unless --train-appearance toy; give the instrument's geometry: "
+          "--jaw-length-mm, --shaft-diameter-mm, --clevis-mm, --jaw-joint-radius-mm, --jaw-tip-radius-mm) and its 3D jaw opening, one row per frame:\n  " +
           std::string(st::server::kForcepsCsvHeader) +
           "\nfound=0 rows leave the rest empty; `analyze --gripper` reads the opening as the gripper signal.");
   args.flag("endoscope", "track instruments in laparoscope video")
       .flag("forceps", "track the articulated forceps and its jaw opening in laparoscope video")
       .option("training-frames", "N", "forceps: rendered frames the part detector is trained on", "120")
-      .option("jaw-length-mm", "MM", "forceps: jaw length of the 3D jaw model", "12")
+      .option("jaw-length-mm", "MM", "forceps: jaw length, pivot to tip (the 3D jaw model)", "12")
+      .option("clevis-mm", "MM", "forceps: clevis length between the shaft's end and the pivot (0: none)", "0")
+      .option("jaw-joint-radius-mm", "MM", "forceps: jaw radius at the pivot", "1.125")
+      .option("jaw-tip-radius-mm", "MM", "forceps: jaw radius at the tip (a dissector's tapers to a third)", "1.125")
       .option("poster", "MAP", "trocar mode: the poster map")
       .option("aruco-area", "WxH", "trocar mode: an ArUco grid board for that area (mm) instead of a poster")
       .option("markerless", "X,Y,W,H", "trocar mode without a poster: rotation from ceiling features in that region")
@@ -226,6 +235,7 @@ int Track(const std::vector<std::string>& argv) {
       .option("fps", "HZ", "frame rate for t_s with --frames", "30")
       .option("shaft-diameter-mm", "MM", "instrument shaft diameter (monocular 3D, forceps jaw model)", "5")
       .option("out", "FILE", "output CSV");
+  st::cli::AddForcepsTrainingOptions(args);
   args.parse(argv);
   if (args.is_set("endoscope") && args.is_set("forceps")) throw st::cli::UsageError("give at most one of --endoscope and --forceps");
   if (args.is_set("forceps")) return TrackForceps(args);

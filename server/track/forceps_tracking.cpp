@@ -18,18 +18,19 @@ namespace st::server {
 ForcepsTrackingSummary RunForcepsTracking(const ForcepsTrackingJob& job) {
   if (job.video.has_value() == job.frames.has_value()) throw std::invalid_argument("give exactly one of --video FILE and --frames DIR");
   if (!(job.fps > 0)) throw std::invalid_argument("--fps must be positive");
-  if (job.training_frames < 20) throw std::invalid_argument("--training-frames must be at least 20");
+  if (job.training.frames < 20) throw std::invalid_argument("--training-frames must be at least 20");
+  if (auto why = job.training.Check(); !why.empty()) throw std::invalid_argument("forceps training: " + why);
+  if (auto why = job.instrument.Check(); !why.empty()) throw std::invalid_argument("forceps instrument: " + why);
   vision::ForcepsTrackerOptions options;
   options.camera = vision::LoadCamera(job.camera);
-  options.opening.jaw_length_mm = job.jaw_length_mm;
-  options.opening.shaft.shaft_radius_mm = 0.5 * job.shaft_diameter_mm;
+  vision::SetForcepsInstrument(options, job.instrument);
   if (auto why = options.Check(); !why.empty()) throw std::invalid_argument("forceps tracking: " + why);
   // Open the input before the training, so that a wrong path fails at once.
   auto source = job.video ? FrameSource::Video(*job.video, job.fps) : FrameSource::Folder(*job.frames, job.fps);
-  vision::ForcepsTrainingOptions training;
-  training.frames = job.training_frames;
-  if (job.log) *job.log << "training the forceps detector on " << job.training_frames << " rendered frames" << std::endl;
-  auto model = std::make_shared<const vision::ForcepsModel>(vision::TrainForcepsModel(training));
+  if (job.log)
+    *job.log << "training the forceps detector on " << job.training.frames << (job.training.randomise_instrument ? " randomised" : " toy grasper")
+             << " rendered frames" << std::endl;
+  auto model = std::make_shared<const vision::ForcepsModel>(vision::TrainForcepsModel(job.training));
   vision::ForcepsTracker tracker(model, options);
   const std::filesystem::path tmp = job.out.string() + ".tmp";
   ForcepsTrackingSummary summary;

@@ -40,10 +40,9 @@ struct ForcepsTrainingOptions {
   // renderer's toy grasper. Off: every frame shows the toy grasper through the standard video imaging.
   // With the tracker given the instrument's geometry (SetForcepsInstrument), on eval forceps --seed 1 it
   // lifts both tips within 10 px from 0.30 to 0.73 on a Maryland dissector's renders (--appearance
-  // maryland) and from 0.42 to 0.84 on random instruments, at 0.968 -> 0.946 on the toy's; eval forceps
-  // trains so by default. Still off by default here, for track --forceps: with it, the toy sequence of
-  // tests/server/track_forceps_command_test.cpp loses 14 of 150 frames and one misread opening makes
-  // analyze --gripper count 2 grasps rather than 1.
+  // maryland) and from 0.42 to 0.84 on random instruments, at 0.968 -> 0.946 on the toy's; eval forceps,
+  // eval forceps-real, bench forceps and track --forceps train so by default (the commands' options,
+  // server/commands/forceps_training_args.h). Off here, the toy grasper alone, for the tests' small models.
   bool randomise_instrument = false;
   InstrumentRandomisation randomisation;
   double positive_radius_px = 4.0;
