@@ -45,6 +45,10 @@ struct ImageSymmetry {
 // The order in which views are taken: identity first, then the views that change the grid alignment most.
 constexpr int kSymmetryOrder[8] = {0, 3, 4, 7, 1, 2, 5, 6};
 
+// Half the side of the crop a part view's HOG is computed on, px: a patch centred within the positive radius
+// of the part (4 px) reaches 25 + 4 px from it, and the crop's replicated edge must stay outside the patch.
+constexpr int kPartCropHalfPx = 40;
+
 }  // namespace
 
 std::string ForcepsTrainingOptions::Check() const {
@@ -52,6 +56,9 @@ std::string ForcepsTrainingOptions::Check() const {
   if (!(positive_radius_px > 0 && negative_radius_px > positive_radius_px)) return "need 0 < positive_radius_px < negative_radius_px";
   if (!(edge_on_share >= 0 && edge_on_share <= 1)) return "edge_on_share must be in [0, 1]";
   if (views_per_frame < 1 || views_per_frame > 8) return "views_per_frame must be in [1, 8]";
+  if (!(thin_tip_radius_px >= 0)) return "thin_tip_radius_px must not be negative";
+  if (tip_views_per_frame < 0 || tip_views_per_frame > 64 || joint_views_per_frame < 0 || joint_views_per_frame > 64)
+    return "tip_views_per_frame and joint_views_per_frame must be in [0, 64]";
   if (jaw_middle_per_frame < 0 || clevis_per_frame < 0) return "jaw_middle_per_frame and clevis_per_frame must not be negative";
   if (background_per_frame < 1 || shaft_per_frame < 1) return "background_per_frame and shaft_per_frame must be positive";
   if (!(channel.chroma_weight >= 0 && channel.chroma_weight <= 1)) return "channel.chroma_weight must be in [0, 1]";
@@ -148,6 +155,33 @@ ForcepsModel TrainForcepsModel(const ForcepsTrainingOptions& options) {
       pick(grey_tissue, third, PartClass::kBackground);
       pick(anywhere, background - 2 * third, PartClass::kBackground);
     }
+    // Part views (tip_views_per_frame, joint_views_per_frame): a crop's HOG rather than the frame's, so that
+    // the rare parts get more views than the frame's full views can pay for.
+    const auto part_views = [&](const std::vector<Eigen::Vector2d>& points, PartClass c, int views) {
+      for (int k = 0; k < views; ++k) {
+        const int view = options.views_per_frame + k;
+        const ImageSymmetry sym{kSymmetryOrder[view % 8]};
+        const int shift_px = 2 * (view / 8);  // each round of the eight symmetries meets the patch grid 2 px further on
+        for (const Eigen::Vector2d& point : points) {
+          const cv::Rect crop = cv::Rect(static_cast<int>(point.x()) - kPartCropHalfPx + shift_px, static_cast<int>(point.y()) - kPartCropHalfPx + shift_px / 2,
+                                         2 * kPartCropHalfPx + 1, 2 * kPartCropHalfPx + 1) &
+                                cv::Rect(0, 0, frame.image.cols, frame.image.rows);
+          if (crop.width < HogField::kGrid || crop.height < HogField::kGrid) continue;
+          const Eigen::Vector2d in_view = sym.Apply(Eigen::Vector2d(point - Eigen::Vector2d(crop.x, crop.y)), crop.width, crop.height);
+          const cv::Mat grey = InstrumentChannel(sym.Apply(frame.image(crop)), options.channel);
+          const HogField field(grey, cv::Rect(0, 0, grey.cols, grey.rows));
+          for (int j = field.j0(); j < field.j1(); ++j)
+            for (int i = field.i0(); i < field.i1(); ++i)
+              if ((Eigen::Vector2d(HogField::kGrid * i, HogField::kGrid * j) - in_view).norm() <= options.positive_radius_px) add(field, i, j, c);
+        }
+      }
+    };
+    const double tip_radius_mm = ins.appearance.jaw_radius_at_tip * ins.shaft_radius_mm;
+    std::vector<Eigen::Vector2d> thin_tips;
+    if (camera.fx * tip_radius_mm / truth.left_tip_in_camera.z() < options.thin_tip_radius_px) thin_tips.push_back(truth.left_tip_px);
+    if (camera.fx * tip_radius_mm / truth.right_tip_in_camera.z() < options.thin_tip_radius_px) thin_tips.push_back(truth.right_tip_px);
+    part_views(thin_tips, PartClass::kTip, options.tip_views_per_frame);
+    if (clevis_mm > 0) part_views({truth.joint_px}, PartClass::kJoint, options.joint_views_per_frame);
   }
   const int n = static_cast<int>(labels.size());
   const cv::Mat samples(n, HogField::kFeatures, CV_32F, rows.data());

@@ -9,7 +9,8 @@
 // the instrument (shaft edges: the hard negatives), a third from tissue that passes the colour gate (wet
 // highlights, pale fat: what the forest must reject at run time) and the rest from anywhere; besides, points
 // on the jaws' centre lines far from tips and joint (the jaw middles a foreshortened tip competes with).
-// Every rendered frame is seen in several views by the image's symmetries, each a new jaw pose for the HOG.
+// Every rendered frame is seen in several views by the image's symmetries, each a new jaw pose for the HOG;
+// the parts the forest misses (thin tips, clevis joints) are seen in further views of a crop around them.
 // Thread-safety: a ForcepsModel is immutable after training; share it between trackers freely.
 #pragma once
 #include <cstdint>
@@ -32,6 +33,25 @@ struct ForcepsTrainingOptions {
   // rendering is most of the training time, the views multiply the jaw poses and grid alignments the
   // forest sees at the cost of one HOG field each. 1 to 8.
   int views_per_frame = 4;
+  // Further views of the parts the forest misses, alone, per rendered frame: the HOG of an 81x81 px crop
+  // around each part, in the image symmetries after the views_per_frame full views, and past the eighth
+  // again 2 px further on the patch grid; a part's view costs a crop's HOG, not a frame's. Given to tips
+  // whose jaw ends thinner than thin_tip_radius_px in the image (tapered dissector jaws leave the forest a
+  // few grey pixels: the Maryland dissector's tip is 1.7-3.1 px at the sequences' depths, the toy's 5-9 px)
+  // and to the joints of instruments with a clevis (the pivot lies past the shaft's end, steel on steel:
+  // joint hypothesis within 10 px in 0.81 of maryland frames, 1.00 of the toy's). The toy grasper's
+  // training (randomise_instrument off) has neither and is unchanged. 0 to 64 views.
+  // Measured with eval forceps --seed 1 / 2 --appearance maryland, both tips within 10 px: no part views
+  // 0.851 / 0.778; 4 views of every tip 0.856 / 0.836 (joint hypothesis within 10 px fell 0.81 -> 0.77
+  // on seed 1; 8 views 0.791 on seed 1), 4 of every tip and joint 0.875 / 0.868, but the toy's 0.958 ->
+  // 0.930 (--appearance toy --seed 1) and a toy-trained forest read a frame of tissue alone as forceps
+  // (3 of 6 tissues, none without): hence the views only for thin tips and clevis joints, which gave
+  // 0.881 / 0.843 (strict PCP 0.873 / 0.832 -> 0.939 / 0.909; joint hypothesis within 10 px 0.81 -> 0.96
+  // on seed 1) and --appearance random --seed 1 0.882 -> 0.905 (PCP 0.967 -> 0.981); training patches 23518 -> 24382,
+  // training_ms within the shared machine's spread (25-27 s, 26-35 s before).
+  int tip_views_per_frame = 4;
+  double thin_tip_radius_px = 4.0;  // px at the tip's depth: between the dissector's 1.7-3.1 and the toy's 5-9
+  int joint_views_per_frame = 4;
   // Share of training frames with the jaws near edge-on (see RandomForcepsFrame).
   double edge_on_share = 0.0;
   // Domain randomisation: every training frame draws its instrument's jaw length, shaft radius and
