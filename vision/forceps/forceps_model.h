@@ -48,7 +48,10 @@ struct ForcepsTrainingOptions {
   // (3 of 6 tissues, none without): hence the views only for thin tips and clevis joints, which gave
   // 0.881 / 0.843 (strict PCP 0.873 / 0.832 -> 0.939 / 0.909; joint hypothesis within 10 px 0.81 -> 0.96
   // on seed 1) and --appearance random --seed 1 0.882 -> 0.905 (PCP 0.967 -> 0.981); training patches 23518 -> 24382,
-  // training_ms within the shared machine's spread (25-27 s, 26-35 s before).
+  // training_ms within the shared machine's spread (25-27 s, 26-35 s before). Held out: maryland seeds
+  // 3 / 4 0.779 / 0.726 -> 0.848 / 0.838 (PCP 0.809 / 0.791 -> 0.885 / 0.873), random 3 / 4 0.857 / 0.813
+  // -> 0.898 / 0.846 (PCP 0.897 / 0.917 -> 0.920 / 0.960). The toy's sequences lose a little: seeds 1 / 2
+  // 0.958 / 0.966 -> 0.937 / 0.945 (PCP 0.988 / 0.994 -> 0.986 / 0.987).
   int tip_views_per_frame = 4;
   double thin_tip_radius_px = 4.0;  // px at the tip's depth: between the dissector's 1.7-3.1 and the toy's 5-9
   int joint_views_per_frame = 4;
