@@ -9,20 +9,6 @@
 namespace st::vision {
 namespace {
 
-// Bilinear sample of the profile channel: R - G of BGR, or the grey level; -1e9 outside the image.
-double Sample(const cv::Mat& image, const Eigen::Vector2d& p) {
-  const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
-  if (x < 0 || y < 0 || x + 1 >= image.cols || y + 1 >= image.rows) return -1e9;
-  const double fx = p.x() - x, fy = p.y() - y;
-  const bool colour = image.channels() == 3;
-  const auto g = [&](int u, int v) {
-    if (!colour) return static_cast<double>(image.at<uchar>(v, u));
-    const cv::Vec3b c = image.at<cv::Vec3b>(v, u);
-    return static_cast<double>(c[2]) - static_cast<double>(c[1]);
-  };
-  return (1 - fy) * ((1 - fx) * g(x, y) + fx * g(x + 1, y)) + fy * ((1 - fx) * g(x, y + 1) + fx * g(x + 1, y + 1));
-}
-
 // Total least-squares image line through points; drops the worst point while it lies beyond max_px.
 void KeepLineInliers(std::vector<Eigen::Vector2d>& points, double max_px, int min_points) {
   while (static_cast<int>(points.size()) >= min_points) {
@@ -40,6 +26,19 @@ void KeepLineInliers(std::vector<Eigen::Vector2d>& points, double max_px, int mi
 }
 
 }  // namespace
+
+std::optional<double> ProfileSample(const cv::Mat& image, const Eigen::Vector2d& p) {
+  const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
+  if (x < 0 || y < 0 || x + 1 >= image.cols || y + 1 >= image.rows) return std::nullopt;
+  const double fx = p.x() - x, fy = p.y() - y;
+  const bool colour = image.channels() == 3;
+  const auto g = [&](int u, int v) {
+    if (!colour) return static_cast<double>(image.at<uchar>(v, u));
+    const cv::Vec3b c = image.at<cv::Vec3b>(v, u);
+    return static_cast<double>(c[2]) - static_cast<double>(c[1]);
+  };
+  return (1 - fy) * ((1 - fx) * g(x, y) + fx * g(x + 1, y)) + fy * ((1 - fx) * g(x, y + 1) + fx * g(x + 1, y + 1));
+}
 
 EdgeLine FitEdgeLine(const std::vector<Eigen::Vector2d>& points) {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -68,9 +67,9 @@ std::optional<Eigen::Vector2d> ShaftProfileEdges(const cv::Mat& image, const Eig
   for (int o = -half; o <= half; ++o) {
     double s = 0;
     for (int a = -1; a <= 1; ++a) {
-      const double v = Sample(image, q + o * n + 2.0 * a * u);
-      if (v < -1e8) return std::nullopt;
-      s += v;
+      const auto v = ProfileSample(image, q + o * n + 2.0 * a * u);
+      if (!v) return std::nullopt;
+      s += *v;
     }
     profile[static_cast<size_t>(o + half)] = s / 3.0;
   }

@@ -51,6 +51,10 @@ struct ShaftAxisOptions {
   std::string Check() const;
 };
 
+// The profile channel at p, bilinear: R - G of an 8-bit BGR image, the grey level of a grey one; nullopt
+// outside the image.
+std::optional<double> ProfileSample(const cv::Mat& image, const Eigen::Vector2d& p);
+
 // A shaft edge's image line, by total least squares: the points' mean and their principal direction (unit).
 struct EdgeLine {
   Eigen::Vector2d point = Eigen::Vector2d::Zero(), direction = Eigen::Vector2d::UnitX();

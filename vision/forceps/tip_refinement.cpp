@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "vision/forceps/shaft_axis.h"
+
 namespace st::vision {
 namespace {
 
@@ -21,18 +23,6 @@ double RedMinusGreen(const cv::Mat& bgr, const Eigen::Vector2d& p, const Eigen::
   return sum / 3.0;
 }
 
-// R - G at p, bilinear; nullopt outside the image.
-std::optional<double> RedMinusGreenAt(const cv::Mat& bgr, const Eigen::Vector2d& p) {
-  const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
-  if (x < 0 || y < 0 || x + 1 >= bgr.cols || y + 1 >= bgr.rows) return std::nullopt;
-  const double fx = p.x() - x, fy = p.y() - y;
-  const auto g = [&](int u, int v) {
-    const cv::Vec3b c = bgr.at<cv::Vec3b>(v, u);
-    return static_cast<double>(c[2]) - static_cast<double>(c[1]);
-  };
-  return (1 - fy) * ((1 - fx) * g(x, y) + fx * g(x + 1, y)) + fy * ((1 - fx) * g(x, y + 1) + fx * g(x + 1, y + 1));
-}
-
 // Median R - G on the line joint + s u + offset n, s over [from, to] px in 1 px steps; nullopt when fewer
 // than half the samples lie in the image.
 std::optional<double> MedianRedMinusGreen(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen::Vector2d& u, const Eigen::Vector2d& n,
@@ -40,7 +30,7 @@ std::optional<double> MedianRedMinusGreen(const cv::Mat& bgr, const Eigen::Vecto
   std::vector<double> v;
   int total = 0;
   for (double s = from; s <= to; s += 1.0, ++total)
-    if (const auto r = RedMinusGreenAt(bgr, joint + s * u + offset * n)) v.push_back(*r);
+    if (const auto r = ProfileSample(bgr, joint + s * u + offset * n)) v.push_back(*r);
   if (v.empty() || 2 * v.size() < static_cast<size_t>(total)) return std::nullopt;
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
   return v[v.size() / 2];
@@ -71,7 +61,7 @@ Eigen::Vector2d Refine(const cv::Mat& bgr, const Eigen::Vector2d& joint, const E
   // tapered jaw's last pixels are narrower than the fixed limit's 3 px mean, which reads tissue there.
   const auto is_tissue = [&](const Eigen::Vector2d& p) {
     if (!level) return RedMinusGreen(bgr, p, n) > o.max_red_minus_green;
-    const auto r = RedMinusGreenAt(bgr, p);
+    const auto r = ProfileSample(bgr, p);
     return !r || *r > *level;
   };
   // Walk outwards from half-way along the jaw; the end is the last grey pixel before two tissue pixels.
