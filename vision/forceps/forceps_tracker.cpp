@@ -35,12 +35,12 @@ bool EndsInTissue(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen:
   return tissue >= 2;
 }
 
-// log((1 - w) exp(-z^2 / 2) + w): a Gaussian's log-likelihood with an outlier share w, in (ln w, 0].
 // Whether a hypothesis lies within radius_px of p: a proposal there would duplicate it.
 bool AnyWithin(const std::vector<PartCandidate>& hypotheses, const Eigen::Vector2d& p, double radius_px) {
   return std::any_of(hypotheses.begin(), hypotheses.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < radius_px; });
 }
 
+// log((1 - w) exp(-z^2 / 2) + w): a Gaussian's log-likelihood with an outlier share w, in (ln w, 0].
 double RobustGaussianLog(double z, double w) { return std::log((1.0 - w) * std::exp(-0.5 * z * z) + w); }
 
 // The forest's best probability of part c on the grid points within one grid step of px, and where;
@@ -184,15 +184,20 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     overlap_ends.push_back({PartPoints{tip, tip, joint, joint}, end});
     return end;
   };
-  // The pivot a clevis length ahead of where the shaft's silhouette ends, once per frame.
+  // The point a clevis length ahead of an image point, on the axis (nullopt without a clevis).
   const bool clevis = options_.instrument.clevis_length_mm > 0;
+  const auto clevis_ahead = [&](const Eigen::Vector2d& px) -> std::optional<Eigen::Vector3d> {
+    if (!clevis) return std::nullopt;
+    const Eigen::Vector3d ahead = AxisPointNearestRay(*axis, options_.camera.ray(px)) - options_.instrument.clevis_length_mm * axis->axis_in_camera;
+    if (ahead.z() < 1) return std::nullopt;
+    return ahead;
+  };
+  // The pivot a clevis length ahead of where the shaft's silhouette ends, once per frame.
   std::optional<Eigen::Vector3d> pivot_from_end;
   if (clevis && options_.use_shaft_end)
     if (const auto end_px = FindShaftEndPx(image, axis->edges, crf_parts, static_cast<int>(options_.opening.shaft.max_half_width_px),
-                                           options_.opening.shaft.min_step, options_.shaft_end)) {
-      const Eigen::Vector3d p = AxisPointNearestRay(*axis, options_.camera.ray(*end_px)) - options_.instrument.clevis_length_mm * axis->axis_in_camera;
-      if (p.z() > 1) pivot_from_end = p;
-    }
+                                           options_.opening.shaft.min_step, options_.shaft_end))
+      pivot_from_end = clevis_ahead(*end_px);
   const auto model_term = [&](const JawModelFit& f, const PartPoints& p) {
     double term = -3.0 * (f.rms_px * f.rms_px) / (options_.model_sigma_px * options_.model_sigma_px);
     if (pivot_from_end)
@@ -210,13 +215,6 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
           term += RobustGaussianLog((short_tip - *end).norm() / options_.model_sigma_px, options_.silhouette_outlier);
     }
     return term;
-  };
-  // The point a clevis length ahead of a joint hypothesis, on the axis (nullopt without a clevis).
-  const auto clevis_ahead = [&](const Eigen::Vector2d& joint_px) -> std::optional<Eigen::Vector3d> {
-    if (!clevis) return std::nullopt;
-    const Eigen::Vector3d ahead = AxisPointNearestRay(*axis, options_.camera.ray(joint_px)) - options_.instrument.clevis_length_mm * axis->axis_in_camera;
-    if (ahead.z() < 1) return std::nullopt;
-    return ahead;
   };
   std::vector<PartCandidate> tips = candidates.tips;
   if (options_.propose_mirror_tips) {
