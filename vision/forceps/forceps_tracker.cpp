@@ -84,6 +84,7 @@ std::string ForcepsTrackerOptions::Check() const {
   if (auto e = shaft_end.Check(); !e.empty()) return "shaft end: " + e;
   if (!(shaft_end_sigma_mm > 0 && shaft_end_outlier > 0 && shaft_end_outlier < 1)) return "need shaft_end_sigma_mm > 0 and shaft_end_outlier in (0, 1)";
   if (!(shaft_end_first_station_jaws > 0)) return "shaft_end_first_station_jaws must be positive";
+  if (!(max_axis_turn_rad > 0 && max_axis_turn_rad <= 3.1416)) return "max_axis_turn_rad must be in (0, pi]";
   if (auto e = overlap.Check(); !e.empty()) return "overlap: " + e;
   if (!(silhouette_outlier > 0 && silhouette_outlier <= 1)) return "silhouette_outlier must be in (0, 1]";
   if (!(max_opening_fit_rms_px > 0)) return "max_opening_fit_rms_px must be positive";
@@ -149,13 +150,19 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::OpenAlternative(const For
 // start a clevis too far behind, and beyond the image for a shaft that leaves it soon (Maryland sequences
 // of eval forceps --seed 1: 85 of 570 scored frames without an axis). So the axis is measured again from
 // that joint read as the shaft's end, its stations from shaft_end_first_station_jaws (45 -> 34 frames).
-std::optional<ShaftAxis> ForcepsTracker::MeasureAxis(const cv::Mat& image, const PartPoints& parts) const {
+// So is an axis that turned beyond max_axis_turn_rad from the last frame's, and neither is used if both did.
+std::optional<ShaftAxis> ForcepsTracker::MeasureAxis(const cv::Mat& image, const PartPoints& parts, const ForcepsPose* last) const {
+  const auto credible = [&](const std::optional<ShaftAxis>& a) {
+    return a && (!last || !last->axis_from_edges || a->axis_in_camera.dot(last->axis_in_camera) >= std::cos(options_.max_axis_turn_rad));
+  };
   auto axis = MeasureShaftAxis(image, options_.camera, parts, options_.opening.shaft);
-  if (axis || options_.opening.shaft.clevis_jaws <= 0) return axis;
+  if (credible(axis)) return axis;
+  if (options_.opening.shaft.clevis_jaws <= 0) return std::nullopt;
   ShaftAxisOptions from_shaft_end = options_.opening.shaft;
   from_shaft_end.clevis_jaws = 0;
   from_shaft_end.first_station_jaws = options_.shaft_end_first_station_jaws;
-  return MeasureShaftAxis(image, options_.camera, parts, from_shaft_end);
+  axis = MeasureShaftAxis(image, options_.camera, parts, from_shaft_end);
+  return credible(axis) ? axis : std::nullopt;
 }
 
 // With the shaft's edges the axis is fixed and the model's likelihood of the parts separates readings the
@@ -167,12 +174,12 @@ std::optional<ShaftAxis> ForcepsTracker::MeasureAxis(const cv::Mat& image, const
 // over the other jaw being legitimate. nullopt when the axis is not measured: the caller falls back.
 std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfiguration& crf_best, const PartPoints& crf_parts,
                                                               const PartCandidates& candidates, const HogField& field, const EdgeMap& edges,
-                                                              double roi_side, const cv::Mat& image, const std::optional<PartPoints>& previous,
-                                                              const std::optional<double>& previous_opening_rad) const {
-  const auto axis = MeasureAxis(image, crf_parts);
+                                                              double roi_side, const cv::Mat& image, const ForcepsPose* last) const {
+  const auto axis = MeasureAxis(image, crf_parts, last);
   if (!axis) return std::nullopt;
   const auto crf_fit = FitJawModelOnAxis(options_.camera, *axis, crf_parts, options_.opening);
   if (!crf_fit) return std::nullopt;
+  const auto previous = last ? std::optional<PartPoints>(last->parts) : std::nullopt;
   const bool previous_closed = previous && (previous->left - previous->right).norm() < options_.crf.min_part_distance_px;
   const auto crf_score = [&](const ForcepsConfiguration& c) { return c.log_posterior - (previous_closed ? c.temporal_tips : 0.0); };
   // The silhouette's jaw end over a reading's longer jaw (jaw_overlap.h), once per joint and tip.
@@ -202,8 +209,8 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     double term = -3.0 * (f.rms_px * f.rms_px) / (options_.model_sigma_px * options_.model_sigma_px);
     if (pivot_from_end)
       term += RobustGaussianLog((f.joint_in_camera - *pivot_from_end).dot(axis->axis_in_camera) / options_.shaft_end_sigma_mm, options_.shaft_end_outlier);
-    if (previous_opening_rad) {
-      const double z = (f.opening_rad - *previous_opening_rad) / options_.opening_temporal_sigma_rad;
+    if (last) {
+      const double z = (f.opening_rad - last->opening_rad) / options_.opening_temporal_sigma_rad;
       term += RobustGaussianLog(z, options_.opening_temporal_outlier);
     }
     if (options_.silhouette_outlier < 1) {
@@ -299,7 +306,7 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     }
   std::sort(readings.begin(), readings.end(), [](const Scored& x, const Scored& y) { return x.crf > y.crf; });
   const double top = std::max(crf_score(crf_best), readings.empty() ? -1e300 : readings.front().crf);
-  Reading best{crf_best, crf_parts, crf_fit->rms_px};
+  Reading best{crf_best, crf_parts, crf_fit->rms_px, axis->axis_in_camera};
   double best_score = crf_score(crf_best) + model_term(*crf_fit, crf_parts);
   int fitted = 0;
   for (const auto& r : readings) {
@@ -313,13 +320,14 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     const auto fit = FitJawModelOnAxis(options_.camera, *axis, parts, options_.opening);
     if (!fit) continue;
     const double score = r.crf + model_term(*fit, parts);
-    if (score > best_score) best = Reading{r.configuration, parts, fit->rms_px}, best_score = score;
+    if (score > best_score) best = Reading{r.configuration, parts, fit->rms_px, axis->axis_in_camera}, best_score = score;
   }
   return best;
 }
 
-ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, const cv::Rect& roi, const std::optional<PartPoints>& previous,
-                                   const std::optional<double>& previous_opening_rad, const ForcepsSearchHint* hint) const {
+ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, const cv::Rect& roi, const ForcepsPose* last,
+                                   const ForcepsSearchHint* hint) const {
+  const auto previous = last ? std::optional<PartPoints>(last->parts) : std::nullopt;
   ForcepsPose pose;
   pose.roi = roi;
   const HogField field(grey, roi);
@@ -348,9 +356,10 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
   pose.parts = Refine(image, best->parts);
   bool model_fits = false;
   if (image.channels() == 3) {
-    if (auto r = Rerank(*best, pose.parts, candidates, field, edges, roi_side, image, previous, previous_opening_rad)) {
+    if (auto r = Rerank(*best, pose.parts, candidates, field, edges, roi_side, image, last)) {
       best = r->configuration, pose.parts = r->parts;
       pose.axis_from_edges = true;
+      pose.axis_in_camera = r->axis_in_camera;
       model_fits = options_.model_fit_accepts && r->fit_rms_px <= options_.max_opening_fit_rms_px;
     } else if (best->closed) {
       if (auto open = OpenAlternative(*best, candidates, edges, roi_side, image, previous)) best = open->configuration, pose.parts = open->parts;
@@ -386,7 +395,7 @@ ForcepsPose ForcepsTracker::track(const cv::Mat& image, const std::optional<Forc
     const cv::Rect roi = cv::Rect(static_cast<int>(p.joint.x() - 0.5 * side), static_cast<int>(p.joint.y() - 0.5 * side),
                                   static_cast<int>(side), static_cast<int>(side)) & full;
     if (!roi.empty()) {
-      pose = Detect(image, grey, roi, last_->parts, last_->opening_rad);
+      pose = Detect(image, grey, roi, &*last_);
       done = pose.status == ForcepsStatus::kOk;
     }
   }
@@ -395,12 +404,12 @@ ForcepsPose ForcepsTracker::track(const cv::Mat& image, const std::optional<Forc
     const cv::Rect roi = cv::Rect(static_cast<int>(hint->head_px.x() - 0.5 * side), static_cast<int>(hint->head_px.y() - 0.5 * side),
                                   static_cast<int>(side), static_cast<int>(side)) & full;
     if (!roi.empty()) {
-      pose = Detect(image, grey, roi, std::nullopt, std::nullopt, &*hint);
+      pose = Detect(image, grey, roi, nullptr, &*hint);
       done = pose.status == ForcepsStatus::kOk;
     }
   }
   if (!done) {
-    pose = Detect(image, grey, full, std::nullopt, std::nullopt);
+    pose = Detect(image, grey, full, nullptr);
     pose.full_frame = true;
   }
   if (pose.status == ForcepsStatus::kOk) {

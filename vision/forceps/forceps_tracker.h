@@ -141,6 +141,12 @@ struct ForcepsTrackerOptions {
   // again from that joint read as the shaft's end, the stations start this many jaw lengths behind it: a
   // shaft ending over a clevis has a flat end, no rounded one to keep clear of.
   double shaft_end_first_station_jaws = 0.25;
+  // Largest turn of the shaft's measured 3D axis from the last frame's, rad, for the axis to be used: a
+  // hand-held instrument turns a few degrees per frame at 30 Hz, while edges found on a clevis' taper or on
+  // tissue beside the shaft give axes tens of degrees off (eval forceps --seed 2 --appearance maryland:
+  // 38 axes beyond 10 degrees of the truth, 27 of them in failed frames, all but a few 30-100 degrees off).
+  // Such an axis is measured again as from the shaft's end, and not used when that turns as far.
+  double max_axis_turn_rad = 0.25;
   // With a search hint, shaft hypotheses on its axis this many jaw lengths behind its head (a quarter of
   // min_roi_px stands for the jaw when the hint does not know it), each with the forest's shaft
   // probability there but at least hint_shaft_probability: the hint has seen the shaft, where a real
@@ -176,6 +182,7 @@ struct ForcepsPose {
   double confidence = 0.0;            // rotation likelihood x consistency x mean tip/joint probability, 0..1
   bool full_frame = false;            // this frame was (re-)detected on the whole image
   bool axis_from_edges = false;       // the reading was judged by the 3D jaw model on the shaft's measured axis
+  Eigen::Vector3d axis_in_camera = Eigen::Vector3d::Zero();  // that axis, unit, joint -> shaft (zero without it)
   cv::Rect roi;                       // the region of the final detection
   int patches = 0;                    // forest evaluations this frame
   std::vector<Eigen::Vector2d> tip_hypotheses;  // the region's tip hypotheses (for drawing and diagnosis)
@@ -193,20 +200,21 @@ class ForcepsTracker {
   void reset() { last_.reset(); }
 
  private:
-  // previous, previous_opening_rad: the last frame's parts and 3D opening when tracking.
-  ForcepsPose Detect(const cv::Mat& image, const cv::Mat& grey, const cv::Rect& roi, const std::optional<PartPoints>& previous,
-                     const std::optional<double>& previous_opening_rad, const ForcepsSearchHint* hint = nullptr) const;
+  // last: the last frame's pose when tracking (nullptr when detecting afresh).
+  ForcepsPose Detect(const cv::Mat& image, const cv::Mat& grey, const cv::Rect& roi, const ForcepsPose* last,
+                     const ForcepsSearchHint* hint = nullptr) const;
   PartPoints Refine(const cv::Mat& image, const PartPoints& parts) const;
   struct Reading {
     ForcepsConfiguration configuration;
     PartPoints parts;  // refined
     double fit_rms_px = 1e9;  // of the parts under the 3D jaw model on the shaft's measured axis (Rerank)
+    Eigen::Vector3d axis_in_camera = Eigen::Vector3d::Zero();  // that axis (Rerank)
   };
   // The reading the CRF and the 3D jaw model together prefer (colour frames with the shaft's edges found).
-  std::optional<ShaftAxis> MeasureAxis(const cv::Mat& image, const PartPoints& parts) const;
+  // last: the last frame's pose when tracking (nullptr when detecting afresh).
+  std::optional<ShaftAxis> MeasureAxis(const cv::Mat& image, const PartPoints& parts, const ForcepsPose* last) const;
   std::optional<Reading> Rerank(const ForcepsConfiguration& crf_best, const PartPoints& crf_parts, const PartCandidates& candidates,
-                                const HogField& field, const EdgeMap& edges, double roi_side, const cv::Mat& image,
-                                const std::optional<PartPoints>& previous, const std::optional<double>& previous_opening_rad) const;
+                                const HogField& field, const EdgeMap& edges, double roi_side, const cv::Mat& image, const ForcepsPose* last) const;
   // Without the edges: an open configuration that explains the frame better than a closed reading.
   std::optional<Reading> OpenAlternative(const ForcepsConfiguration& closed, const PartCandidates& candidates, const EdgeMap& edges,
                                          double roi_side, const cv::Mat& image, const std::optional<PartPoints>& previous) const;

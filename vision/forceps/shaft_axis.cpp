@@ -63,21 +63,36 @@ std::string ShaftAxisOptions::Check() const {
 std::optional<Eigen::Vector2d> ShaftProfileEdges(const cv::Mat& image, const Eigen::Vector2d& q, const Eigen::Vector2d& u, const Eigen::Vector2d& n,
                                                  int half, double min_step) {
   if (image.empty() || (image.type() != CV_8UC3 && image.type() != CV_8U)) throw std::invalid_argument("shaft edges: the image must be 8-bit BGR or grey");
+  // The profile runs from q outwards on each side until it leaves the image: [lo, hi] around 0.
   std::vector<double> profile(static_cast<size_t>(2 * half + 1));
-  for (int o = -half; o <= half; ++o) {
+  const auto sample = [&](int o) -> std::optional<double> {
     double s = 0;
     for (int a = -1; a <= 1; ++a) {
       const auto v = ProfileSample(image, q + o * n + 2.0 * a * u);
       if (!v) return std::nullopt;
       s += *v;
     }
-    profile[static_cast<size_t>(o + half)] = s / 3.0;
+    return s / 3.0;
+  };
+  int lo = 1, hi = -1;
+  for (int o = 0; o >= -half; --o) {
+    const auto v = sample(o);
+    if (!v) break;
+    profile[static_cast<size_t>(o + half)] = *v, lo = o;
   }
+  for (int o = 0; o <= half; ++o) {
+    const auto v = sample(o);
+    if (!v) break;
+    profile[static_cast<size_t>(o + half)] = *v, hi = o;
+  }
+  if (lo > 0 || hi < 0) return std::nullopt;
   std::vector<double> step(profile.size(), 0.0);
-  for (int o = -half + 1; o < half; ++o)
+  for (int o = lo + 1; o < hi; ++o)
     step[static_cast<size_t>(o + half)] = std::abs(profile[static_cast<size_t>(o + half + 1)] - profile[static_cast<size_t>(o + half - 1)]);
   double best[2] = {0, 0}, at[2] = {0, 0};
-  for (int o = -half + 2; o < half - 1; ++o) {
+  // An edge lies at least 3 px inside a cut end, so that what lies beyond it was seen.
+  const int first = lo == -half ? -half + 2 : lo + 3, last = hi == half ? half - 2 : hi - 3;
+  for (int o = first; o <= last; ++o) {
     const double g = step[static_cast<size_t>(o + half)];
     const int side = o < 0 ? 0 : 1;
     if (std::abs(o) < 2 || g <= best[side]) continue;
@@ -88,6 +103,9 @@ std::optional<Eigen::Vector2d> ShaftProfileEdges(const cv::Mat& image, const Eig
     at[side] = o + (den < -1e-9 ? 0.5 * (gm - gp) / den : 0.0);
   }
   if (best[0] <= min_step || best[1] <= min_step) return std::nullopt;
+  // On a cut side the shaft's own edge may lie beyond the border and the strongest step within be texture:
+  // it must be at least half as strong as the other side's (the shaft meets the same tissue on both).
+  if ((lo > -half && best[0] < 0.5 * best[1]) || (hi < half && best[1] < 0.5 * best[0])) return std::nullopt;
   return Eigen::Vector2d(at[0], at[1]);
 }
 

@@ -69,8 +69,11 @@ struct ShaftEdges {
 
 // The two edges of one profile across the shaft centred at q (n: unit normal of the shaft's image direction
 // u): the offsets along n, px, sub-pixel, of the strongest step on each side at least 2 px from q; nullopt
-// when a side has no step of min_step or the profile leaves the image. Three samples along u per offset
-// smooth the texture beside the shaft.
+// when a side has no step of min_step. Three samples along u per offset smooth the texture beside the shaft.
+// A profile that leaves the image is cut at its border; an edge on a cut side must lie 3 px inside the cut
+// and be at least half as strong as the other side's. A shaft running along the image's border so keeps
+// its stations where its far edge is in view (a whole profile of half_px = 45 lost them all 45 px from the
+// border, and with them the axis).
 std::optional<Eigen::Vector2d> ShaftProfileEdges(const cv::Mat& image, const Eigen::Vector2d& q, const Eigen::Vector2d& u, const Eigen::Vector2d& n,
                                                  int half_px, double min_step);
 
