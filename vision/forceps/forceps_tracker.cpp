@@ -150,14 +150,15 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::OpenAlternative(const For
 // start a clevis too far behind, and beyond the image for a shaft that leaves it soon (Maryland sequences
 // of eval forceps --seed 1: 85 of 570 scored frames without an axis). So the axis is measured again from
 // that joint read as the shaft's end, its stations from shaft_end_first_station_jaws (45 -> 34 frames).
-// So is an axis that turned beyond max_axis_turn_rad from the last frame's, and neither is used if both did.
+// An axis that turned beyond max_axis_turn_rad from the last frame's is not used, and then not retried: the
+// retry's stations lie on the clevis when the joint is right, and its axis, once accepted, would hold the
+// next frames to itself (random sequence 3 of eval forceps --seed 3: 17 frames 30-40 degrees off).
 std::optional<ShaftAxis> ForcepsTracker::MeasureAxis(const cv::Mat& image, const PartPoints& parts, const ForcepsPose* last) const {
   const auto credible = [&](const std::optional<ShaftAxis>& a) {
     return a && (!last || !last->axis_from_edges || a->axis_in_camera.dot(last->axis_in_camera) >= std::cos(options_.max_axis_turn_rad));
   };
   auto axis = MeasureShaftAxis(image, options_.camera, parts, options_.opening.shaft);
-  if (credible(axis)) return axis;
-  if (options_.opening.shaft.clevis_jaws <= 0) return std::nullopt;
+  if (axis || options_.opening.shaft.clevis_jaws <= 0) return credible(axis) ? axis : std::nullopt;
   ShaftAxisOptions from_shaft_end = options_.opening.shaft;
   from_shaft_end.clevis_jaws = 0;
   from_shaft_end.first_station_jaws = options_.shaft_end_first_station_jaws;
