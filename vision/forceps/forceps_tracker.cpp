@@ -85,6 +85,8 @@ std::string ForcepsTrackerOptions::Check() const {
   if (!(shaft_end_sigma_mm > 0 && shaft_end_outlier > 0 && shaft_end_outlier < 1)) return "need shaft_end_sigma_mm > 0 and shaft_end_outlier in (0, 1)";
   if (!(shaft_end_first_station_jaws > 0)) return "shaft_end_first_station_jaws must be positive";
   if (!(max_axis_turn_rad > 0 && max_axis_turn_rad <= 3.1416)) return "max_axis_turn_rad must be in (0, pi]";
+  if (full_frame_max_tips < 2 || !(full_frame_from_share > 0 && full_frame_from_share <= 1))
+    return "full_frame_max_tips must be at least 2 and full_frame_from_share in (0, 1]";
   if (auto e = overlap.Check(); !e.empty()) return "overlap: " + e;
   if (!(silhouette_outlier > 0 && silhouette_outlier <= 1)) return "silhouette_outlier must be in (0, 1]";
   if (!(max_opening_fit_rms_px > 0)) return "max_opening_fit_rms_px must be positive";
@@ -224,6 +226,24 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
     }
     return term;
   };
+  std::vector<PartCandidate> joints = candidates.joints;
+  if (pivot_from_end) {
+    const Eigen::Vector2d p = options_.camera.project(*pivot_from_end);
+    const bool known = AnyWithin(joints, p, options_.candidates.nms_radius_px);
+    const auto there = known ? std::nullopt : PartAt(field, *model_->forest, p, PartClass::kJoint);
+    // At least chance (a unary of 0): the geometry, not the forest, placed it.
+    if (there) joints.push_back(PartCandidate{p, std::max(there->probability, 1.0 / kPartClasses)});
+  }
+  if (options_.propose_clevis_joints)
+    for (const auto& c : candidates.joints) {
+      const auto ahead = clevis_ahead(c.px);
+      if (!ahead) continue;
+      const Eigen::Vector2d p = options_.camera.project(*ahead);
+      const bool known = AnyWithin(joints, p, options_.candidates.nms_radius_px);
+      if (known) continue;
+      const auto there = PartAt(field, *model_->forest, p, PartClass::kJoint);
+      joints.push_back(PartCandidate{p, std::max(c.probability, there ? there->probability : 0.0)});
+    }
   std::vector<PartCandidate> tips = candidates.tips;
   if (options_.propose_mirror_tips) {
     const auto propose = [&](const Eigen::Vector3d& joint, const Eigen::Vector2d& joint_px, const Eigen::Vector2d& from) {
@@ -257,6 +277,23 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
       for (const auto& t : candidates.tips) propose(*pivot, pivot_px, t.px);
     }
   }
+  // Closed jaws' tip a jaw length ahead of every joint hypothesis on the axis, when detecting afresh: where
+  // the forest sees the joint but none of a slim closed jaw's tips (a whole-frame detection after a loss,
+  // its tip budget spent on the tissue's highlights, reads the shaft as the jaws), with the rule of the
+  // mirrored tips above. While tracking, the last reading's tips are near.
+  if (options_.propose_closed_tips && !last)
+    for (const auto& c : joints) {
+      const Eigen::Vector3d ahead = AxisPointNearestRay(*axis, options_.camera.ray(c.px)) - options_.opening.jaw_length_mm * axis->axis_in_camera;
+      if (ahead.z() < 1) continue;
+      const Eigen::Vector2d p = options_.camera.project(ahead);
+      if (AnyWithin(tips, p, options_.candidates.nms_radius_px)) continue;
+      auto tip = PartAt(field, *model_->forest, p, PartClass::kTip);
+      if (!tip) continue;
+      if (EndsInTissue(image, c.px, p, options_.colour_gate.max_red_minus_green) &&
+          !EndsInTissue(image, c.px, c.px + 0.75 * (p - c.px), options_.colour_gate.max_red_minus_green))
+        tip = PartCandidate{p, std::max(tip->probability, options_.hidden_tip_probability)};
+      if (tip->probability >= options_.candidates.min_probability) tips.push_back(*tip);
+    }
   if (options_.propose_overlap_tips) {
     const Eigen::Vector2d from[2] = {crf_parts.left, crf_parts.right};
     for (int k = 0; k < (crf_best.closed ? 1 : 2); ++k) {
@@ -266,24 +303,6 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
       if (!known) tips.push_back(PartCandidate{*p, options_.hidden_tip_probability});
     }
   }
-  std::vector<PartCandidate> joints = candidates.joints;
-  if (pivot_from_end) {
-    const Eigen::Vector2d p = options_.camera.project(*pivot_from_end);
-    const bool known = AnyWithin(joints, p, options_.candidates.nms_radius_px);
-    const auto there = known ? std::nullopt : PartAt(field, *model_->forest, p, PartClass::kJoint);
-    // At least chance (a unary of 0): the geometry, not the forest, placed it.
-    if (there) joints.push_back(PartCandidate{p, std::max(there->probability, 1.0 / kPartClasses)});
-  }
-  if (options_.propose_clevis_joints)
-    for (const auto& c : candidates.joints) {
-      const auto ahead = clevis_ahead(c.px);
-      if (!ahead) continue;
-      const Eigen::Vector2d p = options_.camera.project(*ahead);
-      const bool known = AnyWithin(joints, p, options_.candidates.nms_radius_px);
-      if (known) continue;
-      const auto there = PartAt(field, *model_->forest, p, PartClass::kJoint);
-      joints.push_back(PartCandidate{p, std::max(c.probability, there ? there->probability : 0.0)});
-    }
   struct Scored {
     ForcepsConfiguration configuration;
     double crf = 0;
@@ -333,7 +352,10 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
   pose.roi = roi;
   const HogField field(grey, roi);
   const cv::Mat gate = image.channels() == 3 ? InstrumentColourGate(image, field, options_.colour_gate) : cv::Mat();
-  PartCandidates candidates = FindPartCandidates(field, *model_->forest, gate, options_.candidates);
+  PartCandidatesOptions candidate_options = options_.candidates;
+  if (roi.area() > options_.full_frame_from_share * image.cols * image.rows)
+    candidate_options.max_tips = std::max(candidate_options.max_tips, options_.full_frame_max_tips);
+  PartCandidates candidates = FindPartCandidates(field, *model_->forest, gate, candidate_options);
   if (hint) {
     // The hint's shaft: points on its axis behind the head, at least at chance (the hint saw the shaft).
     const double jaw = hint->jaw_px > 0 ? hint->jaw_px : 0.25 * options_.min_roi_px;

@@ -83,6 +83,9 @@ struct ForcepsTrackerOptions {
   // Whether the tip of a jaw ending over a CRF reading's jaw, where the silhouette shows one
   // (jaw_overlap.h), is proposed too, with hidden_tip_probability.
   bool propose_overlap_tips = true;
+  // Whether the tip of closed jaws a jaw length ahead of each joint hypothesis along the measured axis is
+  // proposed too, by the rule of the mirrored tips.
+  bool propose_closed_tips = true;
   JawOverlapOptions overlap;
   // Where the silhouette shows a jaw ending over a reading's longer jaw, a reading whose shorter tip lies
   // over that jaw (or a closed one) is judged by the distance of its shorter tip from that end too, a robust
@@ -110,6 +113,11 @@ struct ForcepsTrackerOptions {
   // 1.5 jaw lengths behind the joint and the instrument moves between frames. Never below min_roi_px.
   double roi_jaw_lengths = 5.0;
   double min_roi_px = 200.0;
+  // Tip hypotheses kept when a region covers more than full_frame_from_share of the image (the whole-frame
+  // detection after a loss): the candidates' max_tips is the budget of a tracking region, and over the
+  // whole frame the wet highlights of the tissue fill it before a slim jaw's weaker tips.
+  int full_frame_max_tips = 40;
+  double full_frame_from_share = 0.5;
   // Below this rotation likelihood (0..1) the configuration is not a forceps shape and the frame is
   // detected again on the whole image; a found pose whose confidence stays below min_confidence is lost.
   // Unless the 3D jaw model on the shaft's measured axis fits the reading within max_opening_fit_rms_px:
