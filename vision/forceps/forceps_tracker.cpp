@@ -176,7 +176,8 @@ std::optional<ShaftAxis> ForcepsTracker::MeasureAxis(const cv::Mat& image, const
 // image line fits both ways, see forceps_opening_test.cpp); the end-in-tissue test goes, a short tip lying
 // over the other jaw being legitimate. nullopt when the axis is not measured: the caller falls back.
 std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfiguration& crf_best, const PartPoints& crf_parts,
-                                                              const PartCandidates& candidates, const HogField& field, const EdgeMap& edges,
+                                                              const PartCandidates& candidates, const std::vector<PartCandidate>& extra_tips,
+                                                              const HogField& field, const EdgeMap& edges,
                                                               double roi_side, const cv::Mat& image, const ForcepsPose* last) const {
   const auto axis = MeasureAxis(image, crf_parts, last);
   if (!axis) return std::nullopt;
@@ -245,6 +246,7 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
       joints.push_back(PartCandidate{p, std::max(c.probability, there ? there->probability : 0.0)});
     }
   std::vector<PartCandidate> tips = candidates.tips;
+  tips.insert(tips.end(), extra_tips.begin(), extra_tips.end());
   if (options_.propose_mirror_tips) {
     const auto propose = [&](const Eigen::Vector3d& joint, const Eigen::Vector2d& joint_px, const Eigen::Vector2d& from) {
       for (const auto& p : MirrorTipPx(options_.camera, joint, axis->axis_in_camera, options_.opening.jaw_length_mm, from, options_.max_mirror_opening_rad)) {
@@ -356,6 +358,13 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
   if (roi.area() > options_.full_frame_from_share * image.cols * image.rows)
     candidate_options.max_tips = std::max(candidate_options.max_tips, options_.full_frame_max_tips);
   PartCandidates candidates = FindPartCandidates(field, *model_->forest, gate, candidate_options);
+  // The tips beyond the tracking budget (the weakest) are for the 3D jaw model's judgement only: judged by
+  // the 2D priors alone, more clutter makes forceps shapes of tissue.
+  std::vector<PartCandidate> extra_tips;
+  if (static_cast<int>(candidates.tips.size()) > options_.candidates.max_tips) {
+    extra_tips.assign(candidates.tips.begin() + options_.candidates.max_tips, candidates.tips.end());
+    candidates.tips.resize(static_cast<size_t>(options_.candidates.max_tips));
+  }
   if (hint) {
     // The hint's shaft: points on its axis behind the head, at least at chance (the hint saw the shaft).
     const double jaw = hint->jaw_px > 0 ? hint->jaw_px : 0.25 * options_.min_roi_px;
@@ -379,7 +388,7 @@ ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, co
   pose.parts = Refine(image, best->parts);
   bool model_fits = false;
   if (image.channels() == 3) {
-    if (auto r = Rerank(*best, pose.parts, candidates, field, edges, roi_side, image, last)) {
+    if (auto r = Rerank(*best, pose.parts, candidates, extra_tips, field, edges, roi_side, image, last)) {
       best = r->configuration, pose.parts = r->parts;
       pose.axis_from_edges = true;
       pose.axis_in_camera = r->axis_in_camera;

@@ -115,7 +115,9 @@ struct ForcepsTrackerOptions {
   double min_roi_px = 200.0;
   // Tip hypotheses kept when a region covers more than full_frame_from_share of the image (the whole-frame
   // detection after a loss): the candidates' max_tips is the budget of a tracking region, and over the
-  // whole frame the wet highlights of the tissue fill it before a slim jaw's weaker tips.
+  // whole frame the wet highlights of the tissue fill it before a slim jaw's weaker tips. The CRF still
+  // takes the strongest max_tips; the others join the readings the 3D jaw model judges (with the shaft's
+  // edges), as without the model more clutter makes forceps shapes of tissue alone.
   int full_frame_max_tips = 40;
   double full_frame_from_share = 0.5;
   // Below this rotation likelihood (0..1) the configuration is not a forceps shape and the frame is
@@ -221,8 +223,9 @@ class ForcepsTracker {
   // The reading the CRF and the 3D jaw model together prefer (colour frames with the shaft's edges found).
   // last: the last frame's pose when tracking (nullptr when detecting afresh).
   std::optional<ShaftAxis> MeasureAxis(const cv::Mat& image, const PartPoints& parts, const ForcepsPose* last) const;
+  // extra_tips: tip hypotheses judged here only (full_frame_max_tips).
   std::optional<Reading> Rerank(const ForcepsConfiguration& crf_best, const PartPoints& crf_parts, const PartCandidates& candidates,
-                                const HogField& field, const EdgeMap& edges, double roi_side, const cv::Mat& image, const ForcepsPose* last) const;
+                                const std::vector<PartCandidate>& extra_tips, const HogField& field, const EdgeMap& edges, double roi_side, const cv::Mat& image, const ForcepsPose* last) const;
   // Without the edges: an open configuration that explains the frame better than a closed reading.
   std::optional<Reading> OpenAlternative(const ForcepsConfiguration& closed, const PartCandidates& candidates, const EdgeMap& edges,
                                          double roi_side, const cv::Mat& image, const std::optional<PartPoints>& previous) const;
