@@ -84,7 +84,9 @@ struct ForcepsTrackerOptions {
   // (jaw_overlap.h), is proposed too, with hidden_tip_probability.
   bool propose_overlap_tips = true;
   // Whether the tip of closed jaws a jaw length ahead of each joint hypothesis along the measured axis is
-  // proposed too, by the rule of the mirrored tips.
+  // proposed too, by the rule of the mirrored tips, when detecting afresh (Rerank). With full_frame_max_tips,
+  // eval forceps --seed 3 --appearance maryland, both tips within 10 px: 0.863 -> 0.871 (0.891 when also
+  // proposed while tracking, but seed 2 and the random instruments lost as much).
   bool propose_closed_tips = true;
   JawOverlapOptions overlap;
   // Where the silhouette shows a jaw ending over a reading's longer jaw, a reading whose shorter tip lies
@@ -155,7 +157,8 @@ struct ForcepsTrackerOptions {
   // hand-held instrument turns a few degrees per frame at 30 Hz, while edges found on a clevis' taper or on
   // tissue beside the shaft give axes tens of degrees off (eval forceps --seed 2 --appearance maryland:
   // 38 axes beyond 10 degrees of the truth, 27 of them in failed frames, all but a few 30-100 degrees off).
-  // Such an axis is measured again as from the shaft's end, and not used when that turns as far.
+  // Such an axis is not used (MeasureAxis): the frame is judged as without the edges. Maryland seed 2, both
+  // tips within 10 px: 0.857 -> 0.873.
   double max_axis_turn_rad = 0.25;
   // With a search hint, shaft hypotheses on its axis this many jaw lengths behind its head (a quarter of
   // min_roi_px stands for the jaw when the hint does not know it), each with the forest's shaft
@@ -225,7 +228,8 @@ class ForcepsTracker {
   std::optional<ShaftAxis> MeasureAxis(const cv::Mat& image, const PartPoints& parts, const ForcepsPose* last) const;
   // extra_tips: tip hypotheses judged here only (full_frame_max_tips).
   std::optional<Reading> Rerank(const ForcepsConfiguration& crf_best, const PartPoints& crf_parts, const PartCandidates& candidates,
-                                const std::vector<PartCandidate>& extra_tips, const HogField& field, const EdgeMap& edges, double roi_side, const cv::Mat& image, const ForcepsPose* last) const;
+                                const std::vector<PartCandidate>& extra_tips, const HogField& field, const EdgeMap& edges, double roi_side,
+                                const cv::Mat& image, const ForcepsPose* last) const;
   // Without the edges: an open configuration that explains the frame better than a closed reading.
   std::optional<Reading> OpenAlternative(const ForcepsConfiguration& closed, const PartCandidates& candidates, const EdgeMap& edges,
                                          double roi_side, const cv::Mat& image, const std::optional<PartPoints>& previous) const;
