@@ -35,6 +35,12 @@ bool EndsInTissue(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen:
   return tissue >= 2;
 }
 
+// Whether a jaw from joint ends at p: tissue beyond p, and no tissue beyond the point a quarter of the way
+// back (a point in tissue between open jaws has tissue there too).
+bool JawEndsAt(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen::Vector2d& p, double max_red_minus_green) {
+  return EndsInTissue(bgr, joint, p, max_red_minus_green) && !EndsInTissue(bgr, joint, joint + 0.75 * (p - joint), max_red_minus_green);
+}
+
 // Whether a hypothesis lies within radius_px of p: a proposal there would duplicate it.
 bool AnyWithin(const std::vector<PartCandidate>& hypotheses, const Eigen::Vector2d& p, double radius_px) {
   return std::any_of(hypotheses.begin(), hypotheses.end(), [&](const PartCandidate& u) { return (u.px - p).norm() < radius_px; });
@@ -257,8 +263,7 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
         // A predicted tip over the other jaw shows no end of its own; one where a jaw ends in tissue does,
         // though a slim tapered tip's few grey pixels may leave the forest's vote low.
         if (TipOverOtherJaw(joint_px, p, from, options_.tip_refinement.half_width_per_length) ||
-            (options_.mirror_tip_ending_in_tissue && EndsInTissue(image, joint_px, p, options_.colour_gate.max_red_minus_green) &&
-             !EndsInTissue(image, joint_px, joint_px + 0.75 * (p - joint_px), options_.colour_gate.max_red_minus_green)))
+            (options_.mirror_tip_ending_in_tissue && JawEndsAt(image, joint_px, p, options_.colour_gate.max_red_minus_green)))
           tip = PartCandidate{p, std::max(tip->probability, options_.hidden_tip_probability)};
         if (tip->probability >= options_.candidates.min_probability) tips.push_back(*tip);
       }
@@ -291,8 +296,7 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
       if (AnyWithin(tips, p, options_.candidates.nms_radius_px)) continue;
       auto tip = PartAt(field, *model_->forest, p, PartClass::kTip);
       if (!tip) continue;
-      if (EndsInTissue(image, c.px, p, options_.colour_gate.max_red_minus_green) &&
-          !EndsInTissue(image, c.px, c.px + 0.75 * (p - c.px), options_.colour_gate.max_red_minus_green))
+      if (JawEndsAt(image, c.px, p, options_.colour_gate.max_red_minus_green))
         tip = PartCandidate{p, std::max(tip->probability, options_.hidden_tip_probability)};
       if (tip->probability >= options_.candidates.min_probability) tips.push_back(*tip);
     }
