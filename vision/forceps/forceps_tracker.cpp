@@ -161,17 +161,24 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::OpenAlternative(const For
 // An axis that turned beyond max_axis_turn_rad from the last frame's is not used, and then not retried: the
 // retry's stations lie on the clevis when the joint is right, and its axis, once accepted, would hold the
 // next frames to itself (random sequence 3 of eval forceps --seed 3: 17 frames 30-40 degrees off).
+// Without an axis from this frame's parts, the last credible frame's parts place the stations
+// (ForcepsTrackerOptions::axis_from_last_parts).
 std::optional<ShaftAxis> ForcepsTracker::MeasureAxis(const cv::Mat& image, const PartPoints& parts, const ForcepsPose* last) const {
-  const auto credible = [&](const std::optional<ShaftAxis>& a) {
-    return a && (!last || !last->axis_from_edges || a->axis_in_camera.dot(last->axis_in_camera) >= std::cos(options_.max_axis_turn_rad));
+  const auto measure = [&](const PartPoints& p) {
+    auto axis = MeasureShaftAxis(image, options_.camera, p, options_.opening.shaft);
+    if (axis || options_.opening.shaft.clevis_jaws <= 0) return axis;
+    ShaftAxisOptions from_shaft_end = options_.opening.shaft;
+    from_shaft_end.clevis_jaws = 0;
+    from_shaft_end.first_station_jaws = options_.shaft_end_first_station_jaws;
+    return MeasureShaftAxis(image, options_.camera, p, from_shaft_end);
   };
-  auto axis = MeasureShaftAxis(image, options_.camera, parts, options_.opening.shaft);
-  if (axis || options_.opening.shaft.clevis_jaws <= 0) return credible(axis) ? axis : std::nullopt;
-  ShaftAxisOptions from_shaft_end = options_.opening.shaft;
-  from_shaft_end.clevis_jaws = 0;
-  from_shaft_end.first_station_jaws = options_.shaft_end_first_station_jaws;
-  axis = MeasureShaftAxis(image, options_.camera, parts, from_shaft_end);
-  return credible(axis) ? axis : std::nullopt;
+  const auto turned = [&](const std::optional<ShaftAxis>& a) {
+    return a && last && last->axis_from_edges && a->axis_in_camera.dot(last->axis_in_camera) < std::cos(options_.max_axis_turn_rad);
+  };
+  auto axis = measure(parts);
+  if ((!axis || turned(axis)) && options_.axis_from_last_parts && last && last->axis_from_edges && last->confidence >= options_.min_confidence)
+    axis = measure(last->parts);
+  return turned(axis) ? std::nullopt : axis;
 }
 
 // With the shaft's edges the axis is fixed and the model's likelihood of the parts separates readings the

@@ -160,6 +160,14 @@ struct ForcepsTrackerOptions {
   // Such an axis is not used (MeasureAxis): the frame is judged as without the edges. Maryland seed 2, both
   // tips within 10 px: 0.857 -> 0.873.
   double max_axis_turn_rad = 0.25;
+  // Whether, when tracking and this frame's CRF reading gives no axis (no edges at its stations: its shaft
+  // point on tissue, its joint on a jaw) or one turned beyond max_axis_turn_rad, the stations are placed from
+  // the last frame's parts instead (the shaft moves a few px between frames), when the last pose was a
+  // credible forceps shape by itself (confidence >= min_confidence, not held by the model fit alone: a wrong
+  // last reading would vouch for its own axis). eval forceps, both tips within 10 px / strict PCP: Maryland
+  // seed 3 0.871 / 0.971 -> 0.883 / 0.980, random seed 2 0.887 / 0.954 -> 0.902 / 0.963; random seed 3
+  // 0.912 -> 0.906, Maryland seeds 1 and 2 0.900 -> 0.898, 0.891 -> 0.887, the toy's unchanged.
+  bool axis_from_last_parts = true;
   // With a search hint, shaft hypotheses on its axis this many jaw lengths behind its head (a quarter of
   // min_roi_px stands for the jaw when the hint does not know it), each with the forest's shaft
   // probability there but at least hint_shaft_probability: the hint has seen the shaft, where a real
