@@ -18,7 +18,8 @@
 namespace st::vision {
 
 struct PartPoints {
-  Eigen::Vector2d left, right, joint, shaft;  // image px
+  // Image px; zero until set (a lost pose's parts), as Eigen leaves its vectors uninitialised.
+  Eigen::Vector2d left = Eigen::Vector2d::Zero(), right = Eigen::Vector2d::Zero(), joint = Eigen::Vector2d::Zero(), shaft = Eigen::Vector2d::Zero();
 };
 
 struct ForcepsPriorsOptions {

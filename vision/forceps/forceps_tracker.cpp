@@ -358,13 +358,13 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::Rerank(const ForcepsConfi
   return best;
 }
 
-ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, const cv::Rect& roi, const ForcepsPose* last,
+ForcepsPose ForcepsTracker::Detect(const cv::Mat& image, const cv::Mat& grey, const FrameExclusions& exclusions, const cv::Rect& roi, const ForcepsPose* last,
                                    const ForcepsSearchHint* hint) const {
   const auto previous = last ? std::optional<PartPoints>(last->parts) : std::nullopt;
   ForcepsPose pose;
   pose.roi = roi;
   const HogField field(grey, roi);
-  const cv::Mat gate = image.channels() == 3 ? InstrumentColourGate(image, field, options_.colour_gate) : cv::Mat();
+  const cv::Mat gate = image.channels() == 3 ? InstrumentColourGate(image, field, options_.colour_gate, exclusions) : cv::Mat();
   PartCandidatesOptions candidate_options = options_.candidates;
   if (roi.area() > options_.full_frame_from_share * image.cols * image.rows)
     candidate_options.max_tips = std::max(candidate_options.max_tips, options_.full_frame_max_tips);
@@ -428,6 +428,7 @@ ForcepsPose ForcepsTracker::track(const cv::Mat& image, const std::optional<Forc
                                 std::to_string(options_.camera.height));
   if (image.type() != CV_8UC3 && image.type() != CV_8U) throw std::invalid_argument("forceps tracker: the image must be 8-bit BGR or grey");
   const cv::Mat grey = InstrumentChannel(image, model_->channel);
+  const FrameExclusions exclusions = image.channels() == 3 ? FindFrameExclusions(image, options_.colour_gate) : FrameExclusions{};
   const cv::Rect full(0, 0, grey.cols, grey.rows);
   ForcepsPose pose;
   bool done = false;
@@ -438,7 +439,7 @@ ForcepsPose ForcepsTracker::track(const cv::Mat& image, const std::optional<Forc
     const cv::Rect roi = cv::Rect(static_cast<int>(p.joint.x() - 0.5 * side), static_cast<int>(p.joint.y() - 0.5 * side),
                                   static_cast<int>(side), static_cast<int>(side)) & full;
     if (!roi.empty()) {
-      pose = Detect(image, grey, roi, &*last_);
+      pose = Detect(image, grey, exclusions, roi, &*last_);
       done = pose.status == ForcepsStatus::kOk;
     }
   }
@@ -447,12 +448,12 @@ ForcepsPose ForcepsTracker::track(const cv::Mat& image, const std::optional<Forc
     const cv::Rect roi = cv::Rect(static_cast<int>(hint->head_px.x() - 0.5 * side), static_cast<int>(hint->head_px.y() - 0.5 * side),
                                   static_cast<int>(side), static_cast<int>(side)) & full;
     if (!roi.empty()) {
-      pose = Detect(image, grey, roi, nullptr, &*hint);
+      pose = Detect(image, grey, exclusions, roi, nullptr, &*hint);
       done = pose.status == ForcepsStatus::kOk;
     }
   }
   if (!done) {
-    pose = Detect(image, grey, full, nullptr);
+    pose = Detect(image, grey, exclusions, full, nullptr);
     pose.full_frame = true;
   }
   if (pose.status == ForcepsStatus::kOk) {

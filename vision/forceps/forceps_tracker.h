@@ -221,8 +221,9 @@ class ForcepsTracker {
   void reset() { last_.reset(); }
 
  private:
-  // last: the last frame's pose when tracking (nullptr when detecting afresh).
-  ForcepsPose Detect(const cv::Mat& image, const cv::Mat& grey, const cv::Rect& roi, const ForcepsPose* last,
+  // last: the last frame's pose when tracking (nullptr when detecting afresh). exclusions: the frame's
+  // (FindFrameExclusions), found once for all its regions; unused on a grey image.
+  ForcepsPose Detect(const cv::Mat& image, const cv::Mat& grey, const FrameExclusions& exclusions, const cv::Rect& roi, const ForcepsPose* last,
                      const ForcepsSearchHint* hint = nullptr) const;
   PartPoints Refine(const cv::Mat& image, const PartPoints& parts) const;
   struct Reading {

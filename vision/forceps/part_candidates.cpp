@@ -61,12 +61,22 @@ cv::Rect VideoContentRect(const cv::Mat& bgr, const DeadBorderOptions& options) 
   return cv::Rect(left, top, bgr.cols - left - right, bgr.rows - top - bottom) & full;
 }
 
+FrameExclusions FindFrameExclusions(const cv::Mat& bgr, const ColourGateOptions& options) {
+  if (auto e = options.Check(); !e.empty()) throw std::invalid_argument("colour gate: " + e);
+  if (bgr.empty() || bgr.type() != CV_8UC3) throw std::invalid_argument("colour gate: the image must be 8-bit BGR");
+  return FrameExclusions{VideoContentRect(bgr, options.dead_border), FindBurntInText(bgr, options.burnt_in_text)};
+}
+
 cv::Mat InstrumentColourGate(const cv::Mat& bgr, const HogField& field, const ColourGateOptions& options) {
+  return InstrumentColourGate(bgr, field, options, FindFrameExclusions(bgr, options));
+}
+
+cv::Mat InstrumentColourGate(const cv::Mat& bgr, const HogField& field, const ColourGateOptions& options, const FrameExclusions& exclusions) {
   if (auto e = options.Check(); !e.empty()) throw std::invalid_argument("colour gate: " + e);
   if (bgr.empty() || bgr.type() != CV_8UC3) throw std::invalid_argument("colour gate: the image must be 8-bit BGR");
   const int w = field.i1() - field.i0(), h = field.j1() - field.j0();
   cv::Mat gate(h, w, CV_8U, cv::Scalar(255));
-  const cv::Rect content = VideoContentRect(bgr, options.dead_border);
+  const cv::Rect& content = exclusions.content;
   if (content.width < bgr.cols || content.height < bgr.rows) {
     // A patch covers [x - 25, x + 25) x [y - 25, y + 25); a side of the image without a band keeps the HOG
     // field's replicated edge and all its centres.
@@ -79,7 +89,7 @@ cv::Mat InstrumentColourGate(const cv::Mat& bgr, const HogField& field, const Co
         if (x < x0 || x > x1 || y < y0 || y > y1) gate.at<uchar>(j, i) = 0;
       }
   }
-  for (const cv::Rect& text : FindBurntInText(bgr, options.burnt_in_text))
+  for (const cv::Rect& text : exclusions.text_lines)
     for (int j = 0; j < h; ++j)
       for (int i = 0; i < w; ++i)
         if (text.contains(cv::Point(HogField::kGrid * (i + field.i0()), HogField::kGrid * (j + field.j0())))) gate.at<uchar>(j, i) = 0;

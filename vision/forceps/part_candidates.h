@@ -74,9 +74,22 @@ struct ColourGateOptions {
   std::string Check() const;
 };
 
+// What the gate leaves out of a whole frame whatever the region: the live content (VideoContentRect) and the
+// lines of burnt-in text (FindBurntInText, empty when disabled). Found once per frame, they serve every
+// region searched in it: a frame whose tracking region fails is searched again around a hint and on the
+// whole frame, and the text search costs ~3 ms at 640x480 each time.
+struct FrameExclusions {
+  cv::Rect content;
+  std::vector<cv::Rect> text_lines;
+};
+// Throws std::invalid_argument when the options fail Check() or the image is not 8-bit BGR.
+FrameExclusions FindFrameExclusions(const cv::Mat& bgr, const ColourGateOptions& options = {});
+
 // The gate on the patch-centre grid of `field` (rows j, columns i, CV_8U, 255 = evaluate), from the 8-bit
-// BGR image the field's grey came from. Throws std::invalid_argument for a non-BGR image.
+// BGR image the field's grey came from; exclusions: FindFrameExclusions of that image (found here without
+// them). Throws std::invalid_argument for a non-BGR image.
 cv::Mat InstrumentColourGate(const cv::Mat& bgr, const HogField& field, const ColourGateOptions& options = {});
+cv::Mat InstrumentColourGate(const cv::Mat& bgr, const HogField& field, const ColourGateOptions& options, const FrameExclusions& exclusions);
 
 struct PartCandidate {
   Eigen::Vector2d px = Eigen::Vector2d::Zero();
