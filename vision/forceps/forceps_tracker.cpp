@@ -161,8 +161,8 @@ std::optional<ForcepsTracker::Reading> ForcepsTracker::OpenAlternative(const For
 // An axis that turned beyond max_axis_turn_rad from the last frame's is not used, and then not retried: the
 // retry's stations lie on the clevis when the joint is right, and its axis, once accepted, would hold the
 // next frames to itself (random sequence 3 of eval forceps --seed 3: 17 frames 30-40 degrees off).
-// Without an axis from this frame's parts, the last credible frame's parts place the stations
-// (ForcepsTrackerOptions::axis_from_last_parts).
+// Without an axis from this frame's parts, or with one turned too far, the last credible frame's parts place
+// the stations (ForcepsTrackerOptions::axis_from_last_parts); their axis is held to the same turn.
 std::optional<ShaftAxis> ForcepsTracker::MeasureAxis(const cv::Mat& image, const PartPoints& parts, const ForcepsPose* last) const {
   const auto measure = [&](const PartPoints& p) {
     auto axis = MeasureShaftAxis(image, options_.camera, p, options_.opening.shaft);
