@@ -232,10 +232,12 @@ class ForcepsTracker {
     double fit_rms_px = 1e9;  // of the parts under the 3D jaw model on the shaft's measured axis (Rerank)
     Eigen::Vector3d axis_in_camera = Eigen::Vector3d::Zero();  // that axis (Rerank)
   };
-  // The reading the CRF and the 3D jaw model together prefer (colour frames with the shaft's edges found).
+  // The shaft's 3D axis from the edges at stations behind the parts' joint (or the last frame's parts),
+  // nullopt when none is found or it turned too far (max_axis_turn_rad, axis_from_last_parts).
   // last: the last frame's pose when tracking (nullptr when detecting afresh).
   std::optional<ShaftAxis> MeasureAxis(const cv::Mat& image, const PartPoints& parts, const ForcepsPose* last) const;
-  // extra_tips: tip hypotheses judged here only (full_frame_max_tips).
+  // The reading the CRF and the 3D jaw model together prefer (colour frames with the shaft's edges found).
+  // last as above; extra_tips: tip hypotheses judged here only (full_frame_max_tips).
   std::optional<Reading> Rerank(const ForcepsConfiguration& crf_best, const PartPoints& crf_parts, const PartCandidates& candidates,
                                 const std::vector<PartCandidate>& extra_tips, const HogField& field, const EdgeMap& edges, double roi_side,
                                 const cv::Mat& image, const ForcepsPose* last) const;
