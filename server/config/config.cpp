@@ -50,7 +50,7 @@ ServiceConfig LoadConfigFile(const std::filesystem::path& file) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number beyond double
     throw std::runtime_error("config file " + file.string() + " is not valid JSON: " + e.what());
   }
   if (!j.is_object()) throw std::runtime_error("config file " + file.string() + " must hold a JSON object");

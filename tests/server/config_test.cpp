@@ -40,6 +40,8 @@ TEST_CASE("config: unknown keys, wrong types, bad addresses and bad JSON are ref
            {R"({"listen": "127.0.0.1:99999"})", "listen port must be 0..65535"},
            {R"({"http_threads": 1})", "http_threads must be within 4..4096"},
            {"{\"db\": ", "not valid JSON"},
+           // A number beyond double range makes the parser throw out_of_range, not parse_error (fuzz_config).
+           {R"({"http_threads": 4e999})", "not valid JSON"},
            {"[1]", "must hold a JSON object"}}) {
     const auto file = WriteTemp(text);
     INFO(text);

@@ -37,6 +37,9 @@ TEST_CASE("a model survives a JSON round trip and bad files name the field", "[p
   CHECK(led_back.lead_in_presence == 0.75);
   CHECK(back.procedure_effect_sd == m.procedure_effect_sd);
   CHECK_THROWS_WITH(st::server::ParseProcedureModel("{", "m.json"), Catch::Contains("m.json") && Catch::Contains("JSON"));
+  // A number beyond double range: the parser throws out_of_range, which must be refused the same way.
+  CHECK_THROWS_WITH(st::server::ParseProcedureModel(R"({"name": "x", "total": {"log_mean": 7e999}})", "m.json"),
+                    Catch::Contains("m.json") && Catch::Contains("JSON"));
   CHECK_THROWS_WITH(st::server::ParseProcedureModel(R"({"name": "x", "total": {"log_mean": 7, "log_sd": 0.5},
       "phases": [{"name": "a"}]})", "m.json"), Catch::Contains("phases[0].duration"));
   CHECK_THROWS_WITH(st::server::ParseProcedureModel(R"({"name": "x", "total": {"log_mean": 7, "log_sd": 0.5},
