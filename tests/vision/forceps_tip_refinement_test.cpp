@@ -66,12 +66,11 @@ TEST_CASE("forceps tip refinement keeps true tips, and brings a tip back to its 
   CHECK(pulled_back >= 0.8 * pulled);
 }
 
-// A dissector's tapered jaw of pink steel (R - G 30, above the fixed limit of 28) on red tissue (R - G 90),
-// blurred as video blurs it: the walk against the level between the two reaches the tip; the fixed limit
-// reads the whole jaw as tissue and leaves the hypothesis part-way along it.
-TEST_CASE("forceps tip refinement walks a tapered pink jaw to its tip against its own tissue level", "[vision][forceps]") {
-  const Eigen::Vector2d joint(50, 100), tip(200, 100);
-  const double r_joint = 6.0, r_tip = 1.5;  // px: a Maryland jaw tapers to a third at its tip
+namespace {
+
+// A jaw from joint to tip of pink steel (R - G 30) on red tissue (R - G 90), its radius tapering linearly from
+// r_joint to r_tip px, blurred as video blurs it.
+cv::Mat TaperedJawImage(const Eigen::Vector2d& joint, const Eigen::Vector2d& tip, double r_joint, double r_tip) {
   cv::Mat image(200, 300, CV_8UC3, cv::Scalar(60, 70, 160));
   const Eigen::Vector2d axis = (tip - joint).normalized();
   const double len = (tip - joint).norm();
@@ -82,6 +81,19 @@ TEST_CASE("forceps tip refinement walks a tapered pink jaw to its tip against it
       if ((p - (joint + t * len * axis)).norm() <= r_joint + t * (r_tip - r_joint)) image.at<cv::Vec3b>(y, x) = cv::Vec3b(90, 85, 115);
     }
   cv::GaussianBlur(image, image, cv::Size(0, 0), 1.0);
+  return image;
+}
+
+}  // namespace
+
+// A dissector's tapered jaw of pink steel (R - G 30, above the fixed limit of 28) on red tissue: the walk
+// against the level between the two reaches the tip; the fixed limit reads the whole jaw as tissue and
+// leaves the hypothesis part-way along it.
+TEST_CASE("forceps tip refinement walks a tapered pink jaw to its tip against its own tissue level", "[vision][forceps]") {
+  const Eigen::Vector2d joint(50, 100), tip(200, 100);
+  const double r_joint = 6.0, r_tip = 1.5;  // px: a Maryland jaw tapers to a third at its tip
+  const double len = (tip - joint).norm();
+  const cv::Mat image = TaperedJawImage(joint, tip, r_joint, r_tip);
   const PartPoints start{joint + 0.75 * (tip - joint), Eigen::Vector2d(120, 160), joint, Eigen::Vector2d(0, 100)};
   TipRefinementOptions options;
   options.tip_radius_per_length = r_tip / len;
@@ -89,4 +101,21 @@ TEST_CASE("forceps tip refinement walks a tapered pink jaw to its tip against it
   CHECK((refined.left - tip).norm() <= 3.0);
   options.adaptive_level = false;
   CHECK((RefineTips(image, start, options).left - tip).norm() > 20.0);
+}
+
+// The same tapered jaw with the hypothesis 2.5 px beside its centre line (the forest places a tip to a 5 px
+// grid cell): the straight walk from the joint through it leaves the jaw where the jaw narrows below its
+// offset, the walk that keeps to the jaw's least red pixels reaches the tip.
+TEST_CASE("forceps tip refinement keeps to a tapered jaw's centre when the hypothesis lies beside it", "[vision][forceps]") {
+  const Eigen::Vector2d joint(50, 100), tip(200, 100);
+  const double r_tip = 1.5, len = (tip - joint).norm();
+  const cv::Mat image = TaperedJawImage(joint, tip, 6.0, r_tip);
+  for (double side : {-2.5, 2.5}) {
+    const PartPoints start{joint + 0.75 * (tip - joint) + Eigen::Vector2d(0, side), Eigen::Vector2d(120, 160), joint, Eigen::Vector2d(0, 100)};
+    TipRefinementOptions options;
+    options.tip_radius_per_length = r_tip / len;
+    CHECK((RefineTips(image, start, options).left - tip).norm() <= 3.0);
+    options.ridge_step_px = 0;
+    CHECK((RefineTips(image, start, options).left - tip).norm() > 10.0);
+  }
 }

@@ -64,21 +64,33 @@ Eigen::Vector2d Refine(const cv::Mat& bgr, const Eigen::Vector2d& joint, const E
     const auto r = ProfileSample(bgr, p);
     return !r || *r > *level;
   };
+  // The walk keeps to the jaw's centre: each step it may move ridge_step_px across, to the least red of
+  // three points, up to ridge_max_px from the line. The forest places a tip to a grid cell (5 px), so the
+  // line from the joint through it may leave a tapered jaw's last pixels before they end.
+  const auto redness = [&](double s, double off) { return ProfileSample(bgr, joint + s * u + off * n).value_or(1e9); };
   // Walk outwards from half-way along the jaw; the end is the last grey pixel before two tissue pixels.
-  double end = -1;
+  double end = -1, end_off = 0, off = 0;
   int tissue = 0;
   for (double s = 0.5 * len; s <= (1.0 + o.max_shift) * len; s += 1.0) {
-    if (is_tissue(joint + s * u)) {
+    if (o.ridge_step_px > 0) {
+      double best = redness(s, off), best_off = off;
+      for (double d : {-o.ridge_step_px, o.ridge_step_px}) {
+        const double r = std::abs(off + d) <= o.ridge_max_px ? redness(s, off + d) : 1e9;
+        if (r < best) best = r, best_off = off + d;
+      }
+      off = best_off;
+    }
+    if (is_tissue(joint + s * u + off * n)) {
       if (++tissue == 2) break;
     } else {
       tissue = 0;
-      end = s;
+      end = s, end_off = off;
     }
   }
   if (end < 0 || tissue < 2) return tip;
   const double s = end - std::max(1.5, o.tip_radius_per_length * end);
   if (std::abs(s - len) > o.max_shift * len) return tip;
-  return joint + s * u;
+  return joint + s * u + end_off * (s / end) * n;
 }
 
 }  // namespace
@@ -88,6 +100,7 @@ std::string TipRefinementOptions::Check() const {
   if (!(half_width_per_length >= 0 && half_width_per_length < 0.5 && tip_radius_per_length >= 0 && tip_radius_per_length < 0.5))
     return "half_width_per_length and tip_radius_per_length must be in [0, 0.5)";
   if (!(max_shift > 0 && max_shift < 2)) return "max_shift must be in (0, 2)";
+  if (!(ridge_step_px >= 0 && ridge_step_px <= 1 && ridge_max_px >= 0)) return "ridge_step_px must be in [0, 1] and ridge_max_px not negative";
   if (!(jaw_level_from > 0 && jaw_level_to > jaw_level_from && jaw_level_to <= 1)) return "need 0 < jaw_level_from < jaw_level_to <= 1";
   if (!(tissue_gap_px >= 0 && min_contrast > 0)) return "tissue_gap_px must not be negative and min_contrast must be positive";
   return "";

@@ -1,9 +1,10 @@
 // Refines the CRF's jaw tips to the jaws' ends. The part forest localises a tip to about a patch cell and
 // sometimes fires part-way along a long jaw; the jaw itself is a grey (steel) run on red tissue, so the
-// end is found by walking from the joint through the tip hypothesis, along the line joint -> tip, to where
-// R - G rises above the level between jaw and tissue (options.adaptive_level), and backing off by the jaw's
-// radius at the tip (the renderer's and the truth's tip is the centre of the jaw's rounded end). The move is
-// accepted only when it stays within max_shift of the hypothesis, in jaw lengths.
+// end is found by walking from the joint through the tip hypothesis, along the line joint -> tip and keeping
+// to the jaw's centre across it, to where R - G rises above the level between jaw and tissue
+// (options.adaptive_level), and backing off by the jaw's radius at the tip (the renderer's and the truth's
+// tip is the centre of the jaw's rounded end). The move is accepted only when it stays within max_shift of
+// the hypothesis, in jaw lengths.
 // A tip that lies over the other jaw in the image is left where it is: with the jaws' plane near edge-on
 // (or one jaw foreshortened towards the camera) the shorter jaw ends over the longer one, and the grey run
 // beyond it is the other jaw, which the walk would follow to the other jaw's end and so turn an open reading
@@ -31,6 +32,14 @@ struct TipRefinementOptions {
   double tip_radius_per_length = 0.094;
   // Largest accepted move, jaw lengths.
   double max_shift = 0.6;
+  // How far the walk may move across per px along, to keep to the jaw's centre, and how far from the line
+  // joint -> tip in all, px (0: a straight walk). A tip placed half a grid cell (2.5 px) beside its jaw turns
+  // the line by 3-7 degrees on a 20-50 px jaw, and the line leaves a tapered tip's last 1-2 px wide pixels
+  // before their end. Measured with eval forceps --seed 1..3 --appearance maryland, both tips within 10 px:
+  // straight 0.898 / 0.887 / 0.883; 0.25 px and 4 px 0.914 / 0.914 / 0.920; 0.5 px and 5 px 0.926 / 0.904 /
+  // 0.902; 0.5 px and 8 px (seeds 2, 3) 0.902 / 0.898: a wider drift wanders more often than it helps.
+  double ridge_step_px = 0.25;
+  double ridge_max_px = 4.0;
   // Whether the walk compares the centre line's pixel with a level half-way between this jaw's R - G and
   // the tissue's beside it, rather than a 3 px mean with max_red_minus_green: steel mirroring red tissue
   // reads R - G 20-40 (a dissector's jaws on the real sequence, its renders), near the fixed limit, and a
