@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <functional>
 #include <random>
 
 #include <opencv2/imgproc.hpp>
@@ -68,18 +69,21 @@ TEST_CASE("forceps tip refinement keeps true tips, and brings a tip back to its 
 
 namespace {
 
-// A jaw from joint to tip of pink steel (R - G 30) on red tissue (R - G 90), its radius tapering linearly from
-// r_joint to r_tip px, blurred as video blurs it.
-cv::Mat TaperedJawImage(const Eigen::Vector2d& joint, const Eigen::Vector2d& tip, double r_joint, double r_tip) {
-  cv::Mat image(200, 300, CV_8UC3, cv::Scalar(60, 70, 160));
+// A jaw from joint to tip of pink steel (R - G 30, BGR by default) on red tissue (R - G 90), its radius tapering
+// linearly from r_joint to r_tip px, blurred as video blurs it.
+cv::Mat TaperedJawImage(const Eigen::Vector2d& joint, const Eigen::Vector2d& tip, double r_joint, double r_tip,
+                        const cv::Vec3b& jaw_bgr = cv::Vec3b(90, 85, 115), const cv::Scalar& tissue_bgr = cv::Scalar(60, 70, 160),
+                        const std::function<void(cv::Mat&)>& before_blur = {}) {
+  cv::Mat image(200, 300, CV_8UC3, tissue_bgr);
   const Eigen::Vector2d axis = (tip - joint).normalized();
   const double len = (tip - joint).norm();
   for (int y = 0; y < image.rows; ++y)
     for (int x = 0; x < image.cols; ++x) {
       const Eigen::Vector2d p(x, y);
       const double t = std::clamp((p - joint).dot(axis) / len, 0.0, 1.0);
-      if ((p - (joint + t * len * axis)).norm() <= r_joint + t * (r_tip - r_joint)) image.at<cv::Vec3b>(y, x) = cv::Vec3b(90, 85, 115);
+      if ((p - (joint + t * len * axis)).norm() <= r_joint + t * (r_tip - r_joint)) image.at<cv::Vec3b>(y, x) = jaw_bgr;
     }
+  if (before_blur) before_blur(image);
   cv::GaussianBlur(image, image, cv::Size(0, 0), 1.0);
   return image;
 }
@@ -118,4 +122,20 @@ TEST_CASE("forceps tip refinement keeps to a tapered jaw's centre when the hypot
     options.ridge_step_px = 0;
     CHECK((RefineTips(image, start, options).left - tip).norm() > 10.0);
   }
+}
+
+// A grey steel jaw on yellow tissue (fat: R - G 35) with a pale yellow highlight (R - G 0) just beyond its
+// tip: R - G reads the highlight as steel and the walk runs on over it; the chroma (steel 10, highlight 71,
+// tissue 115) stops at the tip.
+TEST_CASE("forceps tip refinement stops at a jaw's tip before a yellow highlight of the tissue", "[vision][forceps]") {
+  const Eigen::Vector2d joint(50, 100), tip(150, 100);
+  const double r_tip = 1.5, len = (tip - joint).norm();
+  const cv::Mat image = TaperedJawImage(joint, tip, 5.0, r_tip, cv::Vec3b(205, 210, 215), cv::Scalar(75, 155, 190),
+                                        [&](cv::Mat& m) { cv::circle(m, cv::Point(160, 100), 7, cv::Scalar(184, 255, 255), cv::FILLED); });
+  const PartPoints start{joint + 0.75 * (tip - joint), Eigen::Vector2d(120, 160), joint, Eigen::Vector2d(0, 100)};
+  TipRefinementOptions options;
+  options.tip_radius_per_length = r_tip / len;
+  CHECK((RefineTips(image, start, options).left - tip).norm() <= 3.0);
+  options.chroma_walk = false;
+  CHECK((RefineTips(image, start, options).left - tip).norm() > 8.0);
 }

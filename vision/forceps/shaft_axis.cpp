@@ -28,16 +28,12 @@ void KeepLineInliers(std::vector<Eigen::Vector2d>& points, double max_px, int mi
 }  // namespace
 
 std::optional<double> ProfileSample(const cv::Mat& image, const Eigen::Vector2d& p) {
-  const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
-  if (x < 0 || y < 0 || x + 1 >= image.cols || y + 1 >= image.rows) return std::nullopt;
-  const double fx = p.x() - x, fy = p.y() - y;
   const bool colour = image.channels() == 3;
-  const auto g = [&](int u, int v) {
+  return BilinearSample(image, p, [&](int u, int v) {
     if (!colour) return static_cast<double>(image.at<uchar>(v, u));
     const cv::Vec3b c = image.at<cv::Vec3b>(v, u);
     return static_cast<double>(c[2]) - static_cast<double>(c[1]);
-  };
-  return (1 - fy) * ((1 - fx) * g(x, y) + fx * g(x + 1, y)) + fy * ((1 - fx) * g(x, y + 1) + fx * g(x + 1, y + 1));
+  });
 }
 
 EdgeLine FitEdgeLine(const std::vector<Eigen::Vector2d>& points) {

@@ -14,6 +14,7 @@
 // red or yellow, the shaft's specular stripe grey too), of the grey level on a grey one.
 // Thread-safety: free functions on values; safe from any thread.
 #pragma once
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,15 @@ struct ShaftAxisOptions {
   double min_span_px = 40.0;
   std::string Check() const;
 };
+
+// value(x, y), a pixel's value, interpolated bilinearly at p; nullopt where p's 2x2 pixels leave the image.
+template <class PixelValue>
+std::optional<double> BilinearSample(const cv::Mat& image, const Eigen::Vector2d& p, PixelValue value) {
+  const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
+  if (x < 0 || y < 0 || x + 1 >= image.cols || y + 1 >= image.rows) return std::nullopt;
+  const double fx = p.x() - x, fy = p.y() - y;
+  return (1 - fy) * ((1 - fx) * value(x, y) + fx * value(x + 1, y)) + fy * ((1 - fx) * value(x, y + 1) + fx * value(x + 1, y + 1));
+}
 
 // The profile channel at p, bilinear: R - G of an 8-bit BGR image, the grey level of a grey one; nullopt
 // outside the image.

@@ -23,14 +23,24 @@ double RedMinusGreen(const cv::Mat& bgr, const Eigen::Vector2d& p, const Eigen::
   return sum / 3.0;
 }
 
-// Median R - G on the line joint + s u + offset n, s over [from, to] px in 1 px steps; nullopt when fewer
-// than half the samples lie in the image.
-std::optional<double> MedianRedMinusGreen(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen::Vector2d& u, const Eigen::Vector2d& n,
-                                          double offset, double from, double to) {
+// The walk's channel at p, bilinear: the chroma (max - min of B, G, R) with options.chroma_walk, else R - G
+// (ProfileSample); nullopt outside the image.
+std::optional<double> WalkSample(const cv::Mat& bgr, const Eigen::Vector2d& p, const TipRefinementOptions& o) {
+  if (!o.chroma_walk) return ProfileSample(bgr, p);
+  return BilinearSample(bgr, p, [&](int u, int v) {
+    const cv::Vec3b b = bgr.at<cv::Vec3b>(v, u);
+    return static_cast<double>(std::max({b[0], b[1], b[2]}) - std::min({b[0], b[1], b[2]}));
+  });
+}
+
+// The walk channel's median on the line joint + s u + offset n, s over [from, to] px in 1 px steps; nullopt
+// when fewer than half the samples lie in the image.
+std::optional<double> MedianWalkSample(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen::Vector2d& u, const Eigen::Vector2d& n,
+                                       double offset, double from, double to, const TipRefinementOptions& o) {
   std::vector<double> v;
   int total = 0;
   for (double s = from; s <= to; s += 1.0, ++total)
-    if (const auto r = ProfileSample(bgr, joint + s * u + offset * n)) v.push_back(*r);
+    if (const auto r = WalkSample(bgr, joint + s * u + offset * n, o)) v.push_back(*r);
   if (v.empty() || 2 * v.size() < static_cast<size_t>(total)) return std::nullopt;
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
   return v[v.size() / 2];
@@ -41,10 +51,10 @@ std::optional<double> MedianRedMinusGreen(const cv::Mat& bgr, const Eigen::Vecto
 // redder side (the other side may be the other jaw).
 std::optional<double> JawTissueLevel(const cv::Mat& bgr, const Eigen::Vector2d& joint, const Eigen::Vector2d& u, const Eigen::Vector2d& n, double len,
                                      const TipRefinementOptions& o) {
-  const auto jaw = MedianRedMinusGreen(bgr, joint, u, n, 0.0, o.jaw_level_from * len, o.jaw_level_to * len);
+  const auto jaw = MedianWalkSample(bgr, joint, u, n, 0.0, o.jaw_level_from * len, o.jaw_level_to * len, o);
   const double beside = 2.0 * std::max(1.5, o.half_width_per_length * len) + o.tissue_gap_px;
-  const auto a = MedianRedMinusGreen(bgr, joint, u, n, beside, o.jaw_level_from * len, len);
-  const auto b = MedianRedMinusGreen(bgr, joint, u, n, -beside, o.jaw_level_from * len, len);
+  const auto a = MedianWalkSample(bgr, joint, u, n, beside, o.jaw_level_from * len, len, o);
+  const auto b = MedianWalkSample(bgr, joint, u, n, -beside, o.jaw_level_from * len, len, o);
   if (!jaw || (!a && !b)) return std::nullopt;
   const double tissue = std::max(a.value_or(-1e9), b.value_or(-1e9));
   if (tissue - *jaw < o.min_contrast) return std::nullopt;
@@ -61,21 +71,24 @@ Eigen::Vector2d Refine(const cv::Mat& bgr, const Eigen::Vector2d& joint, const E
   // tapered jaw's last pixels are narrower than the fixed limit's 3 px mean, which reads tissue there.
   const auto is_tissue = [&](const Eigen::Vector2d& p) {
     if (!level) return RedMinusGreen(bgr, p, n) > o.max_red_minus_green;
-    const auto r = ProfileSample(bgr, p);
+    const auto r = WalkSample(bgr, p, o);
     return !r || *r > *level;
   };
-  // The walk keeps to the jaw's centre: each step it may move ridge_step_px across, to the least red of
+  // The walk keeps to the jaw's centre: each step it may move ridge_step_px across, to the least coloured of
   // three points, up to ridge_max_px from the line. The forest places a tip to a grid cell (5 px), so the
   // line from the joint through it may leave a tapered jaw's last pixels before they end.
-  const auto redness = [&](double s, double off) { return ProfileSample(bgr, joint + s * u + off * n).value_or(1e9); };
+  const auto colour = [&](double s, double off) {
+    const Eigen::Vector2d p = joint + s * u + off * n;
+    return (level ? WalkSample(bgr, p, o) : ProfileSample(bgr, p)).value_or(1e9);
+  };
   // Walk outwards from half-way along the jaw; the end is the last grey pixel before two tissue pixels.
   double end = -1, end_off = 0, off = 0;
   int tissue = 0;
   for (double s = 0.5 * len; s <= (1.0 + o.max_shift) * len; s += 1.0) {
     if (o.ridge_step_px > 0) {
-      double best = redness(s, off), best_off = off;
+      double best = colour(s, off), best_off = off;
       for (double d : {-o.ridge_step_px, o.ridge_step_px}) {
-        const double r = std::abs(off + d) <= o.ridge_max_px ? redness(s, off + d) : 1e9;
+        const double r = std::abs(off + d) <= o.ridge_max_px ? colour(s, off + d) : 1e9;
         if (r < best) best = r, best_off = off + d;
       }
       off = best_off;
