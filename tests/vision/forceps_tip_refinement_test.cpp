@@ -135,6 +135,7 @@ TEST_CASE("forceps tip refinement stops at a jaw's tip before a yellow highlight
   const PartPoints start{joint + 0.75 * (tip - joint), Eigen::Vector2d(120, 160), joint, Eigen::Vector2d(0, 100)};
   TipRefinementOptions options;
   options.tip_radius_per_length = r_tip / len;
+  options.chroma_walk = true;
   CHECK((RefineTips(image, start, options).left - tip).norm() <= 3.0);
   options.chroma_walk = false;
   CHECK((RefineTips(image, start, options).left - tip).norm() > 8.0);

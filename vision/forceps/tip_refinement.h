@@ -1,8 +1,8 @@
 // Refines the CRF's jaw tips to the jaws' ends. The part forest localises a tip to about a patch cell and
 // sometimes fires part-way along a long jaw; the jaw itself is a grey (steel) run on red tissue, so the
 // end is found by walking from the joint through the tip hypothesis, along the line joint -> tip and keeping
-// to the jaw's centre across it, to where the chroma rises above the level between jaw and tissue
-// (options.adaptive_level, chroma_walk), and backing off by the jaw's radius at the tip (the renderer's and
+// to the jaw's centre across it, to where R - G (or the chroma, chroma_walk) rises above the level between
+// jaw and tissue (options.adaptive_level), and backing off by the jaw's radius at the tip (the renderer's and
 // the truth's tip is the centre of the jaw's rounded end). The move is accepted only when it stays within
 // max_shift of the hypothesis, in jaw lengths.
 // A tip that lies over the other jaw in the image is left where it is: with the jaws' plane near edge-on
@@ -52,8 +52,10 @@ struct TipRefinementOptions {
   // the tissue's hue, while R - G reads yellow tissue (fat, a yellow-tinted render) and its highlights as
   // steel, and the walk ran on over them past the tip. Measured with eval forceps --seed 1..5, both tips
   // within 10 px, R - G -> chroma: Maryland 0.914 / 0.914 / 0.920 / 0.890 / 0.883 -> 0.930 / 0.922 / 0.918
-  // / 0.906 / 0.876; random (seeds 1-3) 0.937 / 0.914 / 0.920 -> 0.946 / 0.914 / 0.904.
-  bool chroma_walk = true;
+  // / 0.906 / 0.876; random (seeds 1-3) 0.937 / 0.914 / 0.920 -> 0.946 / 0.914 / 0.904. Off until understood:
+  // on the toy grasper's sequence of track_forceps_command_test.cpp it moved the grasp's end by 10 frames
+  // (grasp time 1.43 s against the truth's 1.1 s; 1.03 s with R - G).
+  bool chroma_walk = false;
   // The jaw's level is the median over this stretch of the jaw, in jaw lengths from the joint: its inner
   // part, on the jaw even when the hypothesis lies short of the tip or a little beyond it.
   double jaw_level_from = 0.25, jaw_level_to = 0.6;
